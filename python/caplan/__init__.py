@@ -1,0 +1,23 @@
+"""caplan: path planning for mobile robots with cellular automata.
+
+The planner of Nametala, Martins and Oliveira (PATHP, PATHP+D, PATHP+D+S) on a Rust
+core with bitboard kernels. Points are ``(x, y)``; arrays are indexed ``[y, x]``.
+"""
+
+from caplan import io
+from caplan._core import __version__
+from caplan.api import VARIANTS, Metrics, PlanResult, plan
+from caplan.errors import CaplanError, ConvergenceError, EndpointError, InvalidMapError
+
+__all__ = [
+    "VARIANTS",
+    "CaplanError",
+    "ConvergenceError",
+    "EndpointError",
+    "InvalidMapError",
+    "Metrics",
+    "PlanResult",
+    "__version__",
+    "io",
+    "plan",
+]

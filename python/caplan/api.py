@@ -1,0 +1,180 @@
+"""The Python API: :func:`plan` normalises its inputs and calls the Rust core.
+
+Points are ``(x, y)``: x the column, y the row, origin at the top-left cell, as in map
+images and Moving AI files. Arrays are indexed ``[y, x]``.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from caplan import _core
+from caplan.errors import InvalidMapError
+
+PlanResult = _core.PlanResult
+Metrics = _core.Metrics
+
+#: The canonical variant names, in the paper's order.
+VARIANTS: tuple[str, ...] = tuple(_core.variants())
+
+
+def as_grid(grid: Any) -> np.ndarray:
+    """Return ``grid`` as a C-contiguous uint8 ``[y, x]`` array of map codes.
+
+    Any integer or bool array is accepted; the values must be 0 (free), 1 (wall) or
+    2 (obstacle).
+
+    Raises
+    ------
+    TypeError
+        If the array does not hold integers.
+    InvalidMapError
+        If it is not 2-D, is empty, or holds another value.
+
+    Examples
+    --------
+    >>> as_grid([[0, 1], [2, 0]]).dtype
+    dtype('uint8')
+    """
+    array = np.asarray(grid)
+    if array.dtype.kind not in "biu":
+        raise TypeError(
+            f"grid must hold integers (0 free, 1 wall, 2 obstacle), not {array.dtype}"
+        )
+    if array.ndim != 2:
+        raise InvalidMapError(f"the map must be 2-D [y, x], not {array.ndim}-D")
+    if array.size == 0:
+        raise InvalidMapError(f"the map is empty (shape {array.shape})")
+    if array.dtype != np.uint8:
+        bad = (array < 0) | (array > 2)
+        if bad.any():
+            y, x = np.argwhere(bad)[0]
+            raise InvalidMapError(
+                f"cell ({x}, {y}) holds {array[y, x]}; a map cell must be 0 (free), "
+                "1 (wall) or 2 (obstacle)"
+            )
+    return np.ascontiguousarray(array, dtype=np.uint8)
+
+
+def as_point(name: str, value: Any) -> tuple[int, int]:
+    """Return ``value`` as an ``(x, y)`` pair of ints; ``TypeError`` when it is not one.
+
+    Examples
+    --------
+    >>> as_point("start", (np.int64(3), 4))
+    (3, 4)
+    """
+    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, np.ndarray)):
+        raise TypeError(f"{name} must be an (x, y) pair of integers, not {value!r}")
+    if len(value) != 2:
+        raise TypeError(f"{name} must be an (x, y) pair of integers, not {value!r}")
+    try:
+        return operator.index(value[0]), operator.index(value[1])
+    except TypeError:
+        raise TypeError(f"{name} must be an (x, y) pair of integers, not {value!r}") from None
+
+
+def _cost(name: str, value: float | None) -> float | None:
+    if value is None:
+        return None
+    cost = float(value)
+    if not (cost > 0 and np.isfinite(cost)):
+        raise ValueError(f"{name} must be a positive finite cost, not {value!r}")
+    return cost
+
+
+def plan(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    variant: str = "PATHP+D+S",
+    *,
+    inflate: int = 1,
+    kl: float | None = None,
+    kd: float | None = None,
+    corner_cutting: bool = True,
+    literal: bool = False,
+    cell_size: float | None = None,
+    stop_at_start: bool = False,
+) -> PlanResult:
+    """Plan a route on ``grid`` from ``start`` to ``goal`` with one variant of the model.
+
+    Parameters
+    ----------
+    grid
+        2-D integer array ``[y, x]``: 0 free, 1 wall, 2 obstacle.
+    start, goal
+        ``(x, y)`` cells: x the column, y the row, origin top-left.
+    variant
+        ``"PATHP"``, ``"PATHP+D"`` or ``"PATHP+D+S"`` (aliases ``pathp``, ``d``, ``ds``,
+        ``pathp+d``, ``pathp+d+s``).
+    inflate
+        Enlargement steps (phase 1).
+    kl, kd
+        Lateral and diagonal costs; ``None`` means the variant's own (1/1 for PATHP,
+        1/1.5 otherwise).
+    corner_cutting
+        Whether a diagonal move may pass between two blocked orthogonal cells.
+    literal
+        The paper's literal ring-by-ring diffusion instead of the exact one.
+    cell_size
+        Metres per cell; ``metrics.length`` is then in metres (in cells when ``None``).
+    stop_at_start
+        Exact mode: stop the diffusion once the start has its GD. The route is the same;
+        ``goal_distance`` then holds only the cells settled by then.
+
+    Returns
+    -------
+    PlanResult
+        ``route`` ((N, 2) int32 ``(x, y)``, or ``None`` when there is no route),
+        ``metrics``, ``goal_distance``, ``lattice``, ``shading_dropped``, ``steps``,
+        ``timings``.
+
+    Raises
+    ------
+    EndpointError
+        A start or goal outside the grid or on a wall or obstacle.
+    InvalidMapError
+        A grid that is not 2-D, empty, or holds values other than 0/1/2.
+    TypeError
+        A grid that does not hold integers, or points that are not integer pairs.
+    ValueError
+        An unknown variant (the message names the valid ones) or a bad parameter.
+
+    Examples
+    --------
+    >>> import numpy as np, caplan
+    >>> grid = np.zeros((5, 7), np.uint8)
+    >>> grid[1:4, 3] = 2
+    >>> p = caplan.plan(grid, start=(0, 2), goal=(6, 2), variant="PATHP+D", inflate=0)
+    >>> p.route.tolist()
+    [[0, 2], [1, 1], [2, 0], [3, 0], [4, 1], [5, 2], [6, 2]]
+    >>> p.metrics.distance, p.metrics.rotations
+    (8.0, 3)
+    """
+    cells = as_grid(grid)
+    if not isinstance(variant, str):
+        raise TypeError(f"variant must be a string, not {variant!r}")
+    steps = operator.index(inflate)
+    if steps < 0:
+        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
+    size = 1.0 if cell_size is None else float(cell_size)
+    if not (size > 0 and np.isfinite(size)):
+        raise ValueError(f"cell_size must be a positive number of metres, not {cell_size!r}")
+    return _core.plan(
+        cells,
+        as_point("start", start),
+        as_point("goal", goal),
+        variant,
+        inflate=steps,
+        kl=_cost("kl", kl),
+        kd=_cost("kd", kd),
+        corner_cutting=bool(corner_cutting),
+        literal=bool(literal),
+        cell_size=size,
+        stop_at_start=bool(stop_at_start),
+    )

@@ -1,0 +1,260 @@
+//! The compiled module `caplan._core`: thin wrappers over the pure Rust functions.
+
+mod convert;
+mod errors;
+
+use crate::metrics::Metrics;
+use crate::planner::{self, PlanOptions, Variant};
+use convert::{array_2d, grid_cells, point, points_array};
+use numpy::{PyArray2, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Measures of one route (SPEC §7); lengths in metres when the map has a cell size.
+#[pyclass(name = "Metrics", module = "caplan._core", frozen, get_all)]
+#[derive(Clone)]
+struct PyMetrics {
+    /// 1 per lateral and 1.5 per diagonal move, for every variant.
+    distance: f64,
+    /// Cost under the planner's own K_L / K_D.
+    cost: f64,
+    /// Euclidean length (1 and sqrt(2) per move) times the cell size.
+    length: f64,
+    /// Moves.
+    moves: usize,
+    /// Lateral moves.
+    lateral: usize,
+    /// Diagonal moves.
+    diagonal: usize,
+    /// Heading changes.
+    rotations: usize,
+    /// Sum of the absolute heading changes, degrees.
+    turning_deg: f64,
+}
+
+impl From<Metrics> for PyMetrics {
+    fn from(metrics: Metrics) -> Self {
+        PyMetrics {
+            distance: metrics.distance,
+            cost: metrics.cost,
+            length: metrics.length,
+            moves: metrics.moves,
+            lateral: metrics.lateral,
+            diagonal: metrics.diagonal,
+            rotations: metrics.rotations,
+            turning_deg: metrics.turning_deg,
+        }
+    }
+}
+
+#[pymethods]
+impl PyMetrics {
+    /// The metrics as a plain dict.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        dict.set_item("distance", self.distance)?;
+        dict.set_item("cost", self.cost)?;
+        dict.set_item("length", self.length)?;
+        dict.set_item("moves", self.moves)?;
+        dict.set_item("lateral", self.lateral)?;
+        dict.set_item("diagonal", self.diagonal)?;
+        dict.set_item("rotations", self.rotations)?;
+        dict.set_item("turning_deg", self.turning_deg)?;
+        Ok(dict)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Metrics(distance={:?}, cost={:?}, length={:?}, moves={}, lateral={}, diagonal={}, rotations={}, turning_deg={:?})",
+            self.distance,
+            self.cost,
+            self.length,
+            self.moves,
+            self.lateral,
+            self.diagonal,
+            self.rotations,
+            self.turning_deg
+        )
+    }
+}
+
+/// The result of one plan. Points are `(x, y)`; arrays are indexed `[y, x]`.
+#[pyclass(name = "PlanResult", module = "caplan._core", frozen)]
+struct PyPlanResult {
+    /// Canonical name of the variant planned with.
+    #[pyo3(get)]
+    variant: String,
+    /// `(x, y)` of the start.
+    #[pyo3(get)]
+    start: (usize, usize),
+    /// `(x, y)` of the goal.
+    #[pyo3(get)]
+    goal: (usize, usize),
+    /// `(N, 2)` int32 array of `(x, y)`, start first, goal last; `None` without a route.
+    #[pyo3(get)]
+    route: Option<Py<PyArray2<i32>>>,
+    /// Metrics of the route; `None` without a route.
+    #[pyo3(get)]
+    metrics: Option<Py<PyMetrics>>,
+    /// float64 `[y, x]` goal distance, `inf` where a cell has no GD.
+    #[pyo3(get)]
+    goal_distance: Py<PyArray2<f64>>,
+    /// uint8 `[y, x]` final cell states (SPEC §1 codes).
+    #[pyo3(get)]
+    lattice: Py<PyArray2<u8>>,
+    /// The shading enclosed the start or goal and was dropped (the plan is PATHP+D's).
+    #[pyo3(get)]
+    shading_dropped: bool,
+    /// CA steps per phase: `enlarge`, `shade`, `diffuse`, `route`.
+    #[pyo3(get)]
+    steps: Py<PyDict>,
+    /// Seconds per phase: `enlarge`, `shade`, `diffuse`, `route`.
+    #[pyo3(get)]
+    timings: Py<PyDict>,
+    /// Cells turned virtual wall or virtual obstacle by phase 1.
+    #[pyo3(get)]
+    enlarged_cells: usize,
+    /// Cells shaded by phase 2 (0 when dropped).
+    #[pyo3(get)]
+    shaded_cells: usize,
+}
+
+#[pymethods]
+impl PyPlanResult {
+    /// Whether a route was found.
+    #[getter]
+    fn found(&self) -> bool {
+        self.route.is_some()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let summary = match &self.metrics {
+            Some(metrics) => {
+                let metrics = metrics.get();
+                format!(
+                    "distance={:?}, rotations={}",
+                    metrics.distance, metrics.rotations
+                )
+            }
+            None => "no route".to_string(),
+        };
+        let _ = py;
+        format!(
+            "PlanResult(variant={:?}, start={:?}, goal={:?}, {summary})",
+            self.variant, self.start, self.goal
+        )
+    }
+}
+
+/// Plans a route on `grid` (C-contiguous uint8 `[y, x]`, 0 free, 1 wall, 2 obstacle)
+/// from `start` to `goal`, both `(x, y)`.
+#[pyfunction]
+#[pyo3(
+    name = "plan",
+    signature = (grid, start, goal, variant, *, inflate, kl, kd, corner_cutting, literal, cell_size, stop_at_start)
+)]
+#[allow(clippy::too_many_arguments)]
+fn py_plan(
+    py: Python<'_>,
+    grid: PyReadonlyArray2<'_, u8>,
+    start: (i64, i64),
+    goal: (i64, i64),
+    variant: &str,
+    inflate: usize,
+    kl: Option<f64>,
+    kd: Option<f64>,
+    corner_cutting: bool,
+    literal: bool,
+    cell_size: f64,
+    stop_at_start: bool,
+) -> PyResult<PyPlanResult> {
+    let variant = Variant::from_name(variant)?;
+    let (width, height, cells) = grid_cells(&grid);
+    let start = point("start", start, width, height)?;
+    let goal = point("goal", goal, width, height)?;
+    let options = PlanOptions {
+        inflate,
+        lateral_cost: kl,
+        diagonal_cost: kd,
+        corner_cutting,
+        literal,
+        cell_size,
+        stop_at_start,
+    };
+    let cells: &[u8] = &cells;
+    let result =
+        py.detach(|| planner::plan(width, height, cells, start, goal, variant, &options))?;
+
+    let steps = PyDict::new(py);
+    steps.set_item("enlarge", result.stats.enlarge_steps)?;
+    steps.set_item("shade", result.stats.shade_steps)?;
+    steps.set_item("diffuse", result.stats.diffuse_steps)?;
+    steps.set_item("route", result.stats.route_steps)?;
+    let timings = PyDict::new(py);
+    timings.set_item("enlarge", result.timings.enlarge)?;
+    timings.set_item("shade", result.timings.shade)?;
+    timings.set_item("diffuse", result.timings.diffuse)?;
+    timings.set_item("route", result.timings.route)?;
+    let metrics = match result.metrics {
+        Some(metrics) => Some(Py::new(py, PyMetrics::from(metrics))?),
+        None => None,
+    };
+    Ok(PyPlanResult {
+        variant: variant.name().to_string(),
+        start,
+        goal,
+        route: result
+            .route
+            .as_ref()
+            .map(|route| points_array(py, &route.cells).unbind()),
+        metrics,
+        goal_distance: array_2d(py, width, height, result.field.into_values()).unbind(),
+        lattice: array_2d(py, width, height, result.lattice.codes()).unbind(),
+        shading_dropped: result.shading_dropped,
+        steps: steps.unbind(),
+        timings: timings.unbind(),
+        enlarged_cells: result.stats.enlarged_cells,
+        shaded_cells: result.stats.shaded_cells,
+    })
+}
+
+/// The canonical variant names, in the paper's order.
+#[pyfunction]
+fn variants() -> Vec<&'static str> {
+    Variant::ALL.map(Variant::name).to_vec()
+}
+
+/// The aliases of each variant.
+#[pyfunction]
+fn variant_aliases() -> Vec<(&'static str, Vec<&'static str>)> {
+    Variant::ALL
+        .iter()
+        .map(|variant| (variant.name(), variant.aliases().to_vec()))
+        .collect()
+}
+
+/// The canonical name of a variant name or alias.
+#[pyfunction]
+fn canonical_variant(name: &str) -> PyResult<&'static str> {
+    Ok(Variant::from_name(name)?.name())
+}
+
+#[pymodule]
+fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = module.py();
+    module.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    module.add_function(wrap_pyfunction!(py_plan, module)?)?;
+    module.add_function(wrap_pyfunction!(variants, module)?)?;
+    module.add_function(wrap_pyfunction!(variant_aliases, module)?)?;
+    module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
+    module.add_class::<PyPlanResult>()?;
+    module.add_class::<PyMetrics>()?;
+    module.add("CaplanError", py.get_type::<errors::CaplanError>())?;
+    module.add("InvalidMapError", py.get_type::<errors::InvalidMapError>())?;
+    module.add("EndpointError", py.get_type::<errors::EndpointError>())?;
+    module.add(
+        "ConvergenceError",
+        py.get_type::<errors::ConvergenceError>(),
+    )?;
+    Ok(())
+}

@@ -1,0 +1,156 @@
+//! Phase 1 (SPEC §2): rules OE and WE enlarge obstacles and walls into free cells.
+
+use crate::bits::{neighbour_word, Direction};
+use crate::lattice::{CellState, Lattice};
+
+/// What an enlargement did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EnlargeStats {
+    /// Time steps that changed at least one cell.
+    pub steps: usize,
+    /// Free cells turned virtual obstacle.
+    pub virtual_obstacles: usize,
+    /// Free cells turned virtual wall.
+    pub virtual_walls: usize,
+}
+
+/// Applies OE/WE synchronously for `steps` time steps, stopping early once a step
+/// changes nothing (later steps would not either).
+///
+/// Each step, a free cell with an obstacle or virtual obstacle neighbour becomes a
+/// virtual obstacle (OE); otherwise one with a wall or virtual wall neighbour becomes a
+/// virtual wall (WE). Start and goal never change. Shaded cells count as virtual
+/// obstacles (SPEC §1).
+///
+/// ```
+/// use caplan::{enlarge, Lattice};
+/// let mut lattice = Lattice::from_ascii("...\n.#.\n...").unwrap();
+/// enlarge(&mut lattice, 1);
+/// assert_eq!(lattice.to_ascii(), "ooo\no#o\nooo\n");
+/// ```
+pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
+    let mut stats = EnlargeStats::default();
+    let words_per_row = lattice.wall.words_per_row();
+    let height = lattice.height();
+    let outside_is_obstacle = lattice.outside() == CellState::Obstacle;
+    let outside_is_wall = lattice.outside() == CellState::Wall;
+    let mut new_obstacles = vec![0u64; words_per_row * height];
+    let mut new_walls = vec![0u64; words_per_row * height];
+    for _ in 0..steps {
+        let obstacle_like = union_plane(lattice, |l, i| {
+            l.obstacle.words()[i] | l.virtual_obstacle.words()[i] | l.shaded.words()[i]
+        });
+        let wall_like = union_plane(lattice, |l, i| {
+            l.wall.words()[i] | l.virtual_wall.words()[i]
+        });
+        let mut changed = 0usize;
+        for y in 0..height {
+            for word in 0..words_per_row {
+                let index = y * words_per_row + word;
+                let free = !lattice.blocked_word(index)
+                    & !lattice.endpoint_word(y, word)
+                    & lattice.wall.valid_mask(word);
+                if free == 0 {
+                    new_obstacles[index] = 0;
+                    new_walls[index] = 0;
+                    continue;
+                }
+                let near_obstacle = any_neighbour(&obstacle_like, y, word, outside_is_obstacle);
+                let near_wall = any_neighbour(&wall_like, y, word, outside_is_wall);
+                // OE has priority: WE only where no obstacle is adjacent.
+                new_obstacles[index] = free & near_obstacle;
+                new_walls[index] = free & !near_obstacle & near_wall;
+                changed += (new_obstacles[index] | new_walls[index]).count_ones() as usize;
+            }
+        }
+        if changed == 0 {
+            break;
+        }
+        stats.steps += 1;
+        for (plane, new) in [
+            (&mut lattice.virtual_obstacle, &new_obstacles),
+            (&mut lattice.virtual_wall, &new_walls),
+        ] {
+            for (word, added) in plane.words_mut().iter_mut().zip(new.iter()) {
+                *word |= added;
+            }
+        }
+        stats.virtual_obstacles += new_obstacles
+            .iter()
+            .map(|w| w.count_ones() as usize)
+            .sum::<usize>();
+        stats.virtual_walls += new_walls
+            .iter()
+            .map(|w| w.count_ones() as usize)
+            .sum::<usize>();
+    }
+    stats
+}
+
+/// A plane whose words are `combine(lattice, word_index)`.
+fn union_plane(
+    lattice: &Lattice,
+    combine: impl Fn(&Lattice, usize) -> u64,
+) -> crate::lattice::BitPlane {
+    let mut plane = crate::lattice::BitPlane::new(lattice.width(), lattice.height());
+    for (index, word) in plane.words_mut().iter_mut().enumerate() {
+        *word = combine(lattice, index);
+    }
+    plane
+}
+
+/// Cells of the word with at least one of their eight neighbours set.
+#[inline]
+fn any_neighbour(plane: &crate::lattice::BitPlane, y: usize, word: usize, fill: bool) -> u64 {
+    Direction::RING.iter().fold(0, |acc, &dir| {
+        acc | neighbour_word(plane, dir, y, word, fill)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn enlarged(text: &str, steps: usize) -> String {
+        let mut lattice = Lattice::from_ascii(text).unwrap();
+        enlarge(&mut lattice, steps);
+        lattice.to_ascii()
+    }
+
+    #[test]
+    fn obstacle_enlargement_has_priority_over_wall_enlargement() {
+        // The middle column touches both the wall and the obstacle: OE wins.
+        assert_eq!(
+            enlarged("W.#..\n.....\n.....\n.....", 1),
+            "Wo#ow\nwooow\nw...w\nwwwww\n"
+        );
+    }
+
+    #[test]
+    fn outside_behaves_as_wall() {
+        assert_eq!(enlarged(".....\n.....\n.....", 1), "wwwww\nw...w\nwwwww\n");
+    }
+
+    #[test]
+    fn start_and_goal_are_never_covered() {
+        assert_eq!(enlarged("S#G\n...", 2), "S#G\nooo\n");
+    }
+
+    #[test]
+    fn zero_steps_change_nothing_and_steps_stop_when_stable() {
+        assert_eq!(enlarged("...\n.#.\n...", 0), "...\n.#.\n...\n");
+        let mut lattice = Lattice::from_ascii("...\n.#.\n...").unwrap();
+        let stats = enlarge(&mut lattice, 5);
+        assert_eq!(stats.steps, 1);
+        assert_eq!(stats.virtual_obstacles, 8);
+    }
+
+    #[test]
+    fn enlargement_grows_one_ring_per_step() {
+        let text = ".......\n.......\n.......\n...#...\n.......\n.......\n.......";
+        assert_eq!(
+            enlarged(text, 2),
+            "wwwwwww\nwooooow\nwooooow\nwoo#oow\nwooooow\nwooooow\nwwwwwww\n"
+        );
+    }
+}

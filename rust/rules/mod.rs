@@ -1,0 +1,7 @@
+//! The lattice rules that change cell states: enlargement (OE/WE) and shading (ECR).
+
+pub mod enlarge;
+pub mod shade;
+
+pub use enlarge::{enlarge, EnlargeStats};
+pub use shade::{shade_concave, ShadeStats};
