@@ -343,6 +343,11 @@ impl Lattice {
         self.start = Some(point);
     }
 
+    /// Removes the start (a field without a route to plan).
+    pub(crate) fn clear_start(&mut self) {
+        self.start = None;
+    }
+
     /// Places the goal; the cell must be free or already the goal.
     pub(crate) fn set_goal(&mut self, point: Point) {
         self.goal = Some(point);

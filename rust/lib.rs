@@ -18,6 +18,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod bits;
 pub mod diffusion;
 pub mod error;
@@ -30,6 +31,7 @@ pub mod rules;
 #[cfg(feature = "python")]
 mod py;
 
+pub use batch::{plan_many, preprocess, PlanSummary};
 pub use diffusion::{diffuse_goal_distance, DiffusionOptions, DistanceField};
 pub use error::Error;
 pub use lattice::{BitPlane, CellState, Lattice, Point};

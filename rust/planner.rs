@@ -321,6 +321,25 @@ pub fn plan(
     })
 }
 
+/// The goal-distance field alone, after `inflate` enlargement steps (walls and
+/// obstacles distinct, no shading): for many starts planned to one goal.
+///
+/// # Errors
+/// Those of [`map_lattice`] for the goal, and those of [`diffuse_goal_distance`].
+pub fn goal_distance(
+    width: usize,
+    height: usize,
+    cells: &[u8],
+    goal: Point,
+    inflate: usize,
+    options: &DiffusionOptions,
+) -> Result<DistanceField, Error> {
+    let mut lattice = map_lattice(width, height, cells, goal, goal)?;
+    lattice.clear_start();
+    enlarge(&mut lattice, inflate);
+    diffuse_goal_distance(&lattice, options)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -337,6 +356,16 @@ mod tests {
             })
             .collect();
         (rows[0].len(), rows.len(), codes)
+    }
+
+    #[test]
+    fn goal_distance_spreads_over_every_reachable_cell() {
+        let options = DiffusionOptions {
+            literal: true,
+            ..DiffusionOptions::default()
+        };
+        let field = goal_distance(4, 1, &[0, 0, 2, 0], (0, 0), 0, &options).unwrap();
+        assert_eq!(field.values(), &[0.0, 1.0, f64::INFINITY, f64::INFINITY]);
     }
 
     #[test]

@@ -6,7 +6,7 @@ core with bitboard kernels. Points are ``(x, y)``; arrays are indexed ``[y, x]``
 
 from caplan import io
 from caplan._core import __version__
-from caplan.api import VARIANTS, Metrics, PlanResult, plan
+from caplan.api import VARIANTS, Metrics, PlanResult, goal_distance, plan
 from caplan.errors import CaplanError, ConvergenceError, EndpointError, InvalidMapError
 
 __all__ = [
@@ -18,6 +18,7 @@ __all__ = [
     "Metrics",
     "PlanResult",
     "__version__",
+    "goal_distance",
     "io",
     "plan",
 ]

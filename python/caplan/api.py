@@ -178,3 +178,58 @@ def plan(
         cell_size=size,
         stop_at_start=bool(stop_at_start),
     )
+
+
+def goal_distance(
+    grid: Any,
+    goal: Sequence[int],
+    *,
+    kl: float = 1.0,
+    kd: float = 1.5,
+    inflate: int = 0,
+    corner_cutting: bool = True,
+    literal: bool = False,
+) -> np.ndarray:
+    """Return the goal-distance field alone, without planning a route.
+
+    Useful to plan many starts to one goal: the route from any start descends this
+    field. Walls and obstacles are distinct and nothing is shaded (as PATHP+D).
+
+    Parameters
+    ----------
+    grid
+        2-D integer array ``[y, x]``: 0 free, 1 wall, 2 obstacle.
+    goal
+        ``(x, y)`` of the goal.
+    kl, kd
+        Lateral and diagonal costs.
+    inflate
+        Enlargement steps applied first.
+    corner_cutting, literal
+        As for :func:`plan`; literal mode here spreads over every reachable cell.
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 ``[y, x]``, ``inf`` where a cell has no GD.
+
+    Examples
+    --------
+    >>> import numpy as np, caplan
+    >>> caplan.goal_distance(np.zeros((2, 3), np.uint8), goal=(0, 0))
+    array([[0. , 1. , 2. ],
+           [1. , 1.5, 2.5]])
+    """
+    cells = as_grid(grid)
+    steps = operator.index(inflate)
+    if steps < 0:
+        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
+    return _core.goal_distance(
+        cells,
+        as_point("goal", goal),
+        kl=_cost("kl", kl),
+        kd=_cost("kd", kd),
+        inflate=steps,
+        corner_cutting=bool(corner_cutting),
+        literal=bool(literal),
+    )

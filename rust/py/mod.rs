@@ -3,8 +3,10 @@
 mod convert;
 mod errors;
 
+use crate::batch;
+use crate::diffusion::DiffusionOptions;
 use crate::metrics::Metrics;
-use crate::planner::{self, PlanOptions, Variant};
+use crate::planner::{self, PhaseStats, PhaseTimings, PlanOptions, Variant};
 use convert::{array_2d, grid_cells, point, points_array};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -185,16 +187,7 @@ fn py_plan(
     let result =
         py.detach(|| planner::plan(width, height, cells, start, goal, variant, &options))?;
 
-    let steps = PyDict::new(py);
-    steps.set_item("enlarge", result.stats.enlarge_steps)?;
-    steps.set_item("shade", result.stats.shade_steps)?;
-    steps.set_item("diffuse", result.stats.diffuse_steps)?;
-    steps.set_item("route", result.stats.route_steps)?;
-    let timings = PyDict::new(py);
-    timings.set_item("enlarge", result.timings.enlarge)?;
-    timings.set_item("shade", result.timings.shade)?;
-    timings.set_item("diffuse", result.timings.diffuse)?;
-    timings.set_item("route", result.timings.route)?;
+    let (steps, timings) = phase_dicts(py, &result.stats, &result.timings)?;
     let metrics = match result.metrics {
         Some(metrics) => Some(Py::new(py, PyMetrics::from(metrics))?),
         None => None,
@@ -216,6 +209,141 @@ fn py_plan(
         enlarged_cells: result.stats.enlarged_cells,
         shaded_cells: result.stats.shaded_cells,
     })
+}
+
+/// The CA steps and seconds of each phase, as dicts keyed by phase.
+fn phase_dicts<'py>(
+    py: Python<'py>,
+    stats: &PhaseStats,
+    seconds: &PhaseTimings,
+) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let steps = PyDict::new(py);
+    steps.set_item("enlarge", stats.enlarge_steps)?;
+    steps.set_item("shade", stats.shade_steps)?;
+    steps.set_item("diffuse", stats.diffuse_steps)?;
+    steps.set_item("route", stats.route_steps)?;
+    let timings = PyDict::new(py);
+    timings.set_item("enlarge", seconds.enlarge)?;
+    timings.set_item("shade", seconds.shade)?;
+    timings.set_item("diffuse", seconds.diffuse)?;
+    timings.set_item("route", seconds.route)?;
+    Ok((steps, timings))
+}
+
+/// Plans every `(start, goal)` pair with every variant, in parallel with the GIL
+/// released; one dict per plan, pair-major.
+#[pyfunction]
+#[pyo3(
+    name = "plan_many",
+    signature = (grid, pairs, variants, *, inflate, kl, kd, corner_cutting, literal, cell_size)
+)]
+#[allow(clippy::too_many_arguments)]
+fn py_plan_many<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+    pairs: Vec<((i64, i64), (i64, i64))>,
+    variants: Vec<String>,
+    inflate: usize,
+    kl: Option<f64>,
+    kd: Option<f64>,
+    corner_cutting: bool,
+    literal: bool,
+    cell_size: f64,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let variants = variants
+        .iter()
+        .map(|name| Variant::from_name(name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (width, height, cells) = grid_cells(&grid);
+    let pairs = pairs
+        .into_iter()
+        .map(|(start, goal)| {
+            Ok((
+                point("start", start, width, height)?,
+                point("goal", goal, width, height)?,
+            ))
+        })
+        .collect::<Result<Vec<_>, crate::Error>>()?;
+    let options = PlanOptions {
+        inflate,
+        lateral_cost: kl,
+        diagonal_cost: kd,
+        corner_cutting,
+        literal,
+        cell_size,
+        stop_at_start: false,
+    };
+    let cells: &[u8] = &cells;
+    let summaries =
+        py.detach(|| batch::plan_many(width, height, cells, &pairs, &variants, &options))?;
+    summaries
+        .into_iter()
+        .map(|summary| {
+            let row = PyDict::new(py);
+            let (steps, timings) = phase_dicts(py, &summary.stats, &summary.timings)?;
+            row.set_item("pair", summary.pair)?;
+            row.set_item("variant", summary.variant.name())?;
+            row.set_item("found", summary.route.is_some())?;
+            row.set_item(
+                "route",
+                summary.route.map(|route| points_array(py, &route.cells)),
+            )?;
+            row.set_item("metrics", summary.metrics.map(PyMetrics::from))?;
+            row.set_item("shading_dropped", summary.shading_dropped)?;
+            row.set_item("steps", steps)?;
+            row.set_item("timings", timings)?;
+            Ok(row)
+        })
+        .collect()
+}
+
+/// The uint8 `[y, x]` states of a variant's lattice after phases 1 and 2, without start
+/// or goal: the cells a comparison may draw endpoints from.
+#[pyfunction]
+#[pyo3(name = "preprocess", signature = (grid, variant, *, inflate))]
+fn py_preprocess<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+    variant: &str,
+    inflate: usize,
+) -> PyResult<Bound<'py, PyArray2<u8>>> {
+    let variant = Variant::from_name(variant)?;
+    let (width, height, cells) = grid_cells(&grid);
+    let cells: &[u8] = &cells;
+    let lattice = py.detach(|| batch::preprocess(width, height, cells, variant, inflate))?;
+    Ok(array_2d(py, width, height, lattice.codes()))
+}
+
+/// The float64 `[y, x]` goal-distance field to `goal` (`inf` where unreachable).
+#[pyfunction]
+#[pyo3(
+    name = "goal_distance",
+    signature = (grid, goal, *, kl, kd, inflate, corner_cutting, literal)
+)]
+#[allow(clippy::too_many_arguments)]
+fn py_goal_distance<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+    goal: (i64, i64),
+    kl: f64,
+    kd: f64,
+    inflate: usize,
+    corner_cutting: bool,
+    literal: bool,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (width, height, cells) = grid_cells(&grid);
+    let goal = point("goal", goal, width, height)?;
+    let options = DiffusionOptions {
+        lateral_cost: kl,
+        diagonal_cost: kd,
+        corner_cutting,
+        literal,
+        stop_at: None,
+    };
+    let cells: &[u8] = &cells;
+    let field =
+        py.detach(|| planner::goal_distance(width, height, cells, goal, inflate, &options))?;
+    Ok(array_2d(py, width, height, field.into_values()))
 }
 
 /// The canonical variant names, in the paper's order.
@@ -244,6 +372,9 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = module.py();
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add_function(wrap_pyfunction!(py_plan, module)?)?;
+    module.add_function(wrap_pyfunction!(py_plan_many, module)?)?;
+    module.add_function(wrap_pyfunction!(py_preprocess, module)?)?;
+    module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
     module.add_function(wrap_pyfunction!(variants, module)?)?;
     module.add_function(wrap_pyfunction!(variant_aliases, module)?)?;
     module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
