@@ -4,7 +4,8 @@
 //!
 //! The phases of the model each live in the module named after them:
 //! [`rules::enlarge`] (OE/WE), [`rules::shade`] (ECR), [`diffusion`] (GDLS/GDDS),
-//! [`route`], [`metrics`]; [`planner`] chains them for a [`Variant`].
+//! [`route`], [`metrics`]; [`planner`] chains them for a [`Variant`], [`batch`] plans
+//! many pairs in parallel and [`trace`] records frames for animations.
 //! Points are `(x, y)`: x the column, y the row, origin at the top-left cell.
 //!
 //! ```
@@ -27,6 +28,7 @@ pub mod metrics;
 pub mod planner;
 pub mod route;
 pub mod rules;
+pub mod trace;
 
 #[cfg(feature = "python")]
 mod py;

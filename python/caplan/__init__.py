@@ -6,7 +6,7 @@ core with bitboard kernels. Points are ``(x, y)``; arrays are indexed ``[y, x]``
 
 from caplan import io
 from caplan._core import __version__
-from caplan.api import VARIANTS, Metrics, PlanResult, goal_distance, plan
+from caplan.api import VARIANTS, Metrics, PlanResult, Trace, goal_distance, plan, trace
 from caplan.errors import CaplanError, ConvergenceError, EndpointError, InvalidMapError
 
 __all__ = [
@@ -17,8 +17,10 @@ __all__ = [
     "InvalidMapError",
     "Metrics",
     "PlanResult",
+    "Trace",
     "__version__",
     "goal_distance",
     "io",
     "plan",
+    "trace",
 ]

@@ -99,3 +99,17 @@ def goal_distance(
     corner_cutting: bool,
     literal: bool,
 ) -> npt.NDArray[np.float64]: ...
+def trace(
+    grid: npt.NDArray[np.uint8],
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    variant: str,
+    *,
+    inflate: int,
+    kl: float | None,
+    kd: float | None,
+    corner_cutting: bool,
+    literal: bool,
+    cell_size: float,
+    max_frames: int,
+) -> tuple[PlanResult, npt.NDArray[np.uint8], list[str]]: ...

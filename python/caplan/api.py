@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -178,6 +179,66 @@ def plan(
         cell_size=size,
         stop_at_start=bool(stop_at_start),
     )
+
+
+@dataclass(frozen=True)
+class Trace:
+    """A plan with the frames of its phases, for animations.
+
+    ``frames`` is uint8 ``[frame, y, x]``: SPEC §1 states, plus 8 (GD set by a lateral
+    update in this frame), 9 (by a diagonal update), 10 (GD set earlier), 11 (route).
+    """
+
+    result: PlanResult
+    frames: np.ndarray
+    labels: tuple[str, ...]
+
+
+def trace(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    variant: str = "PATHP+D+S",
+    *,
+    inflate: int = 1,
+    kl: float | None = None,
+    kd: float | None = None,
+    corner_cutting: bool = True,
+    literal: bool = False,
+    cell_size: float | None = None,
+    max_frames: int = 300,
+) -> Trace:
+    """Plan like :func:`plan` and record frames: the map, each enlargement and ECR step,
+    the diffusion wave and the route being built (steps are grouped past ``max_frames``).
+
+    Examples
+    --------
+    >>> import numpy as np, caplan
+    >>> t = caplan.trace(np.zeros((4, 6), np.uint8), (0, 0), (5, 3), "PATHP+D", inflate=0)
+    >>> t.labels[0], t.frames.shape[1:]
+    ('map', (4, 6))
+    """
+    cells = as_grid(grid)
+    if not isinstance(variant, str):
+        raise TypeError(f"variant must be a string, not {variant!r}")
+    steps = operator.index(inflate)
+    if steps < 0:
+        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
+    size = 1.0 if cell_size is None else float(cell_size)
+    result, frames, labels = _core.trace(
+        cells,
+        as_point("start", start),
+        as_point("goal", goal),
+        variant,
+        inflate=steps,
+        kl=_cost("kl", kl),
+        kd=_cost("kd", kd),
+        corner_cutting=bool(corner_cutting),
+        literal=bool(literal),
+        cell_size=size,
+        max_frames=max(8, operator.index(max_frames)),
+    )
+    return Trace(result, frames, tuple(labels))
 
 
 def goal_distance(

@@ -7,8 +7,10 @@ use crate::batch;
 use crate::diffusion::DiffusionOptions;
 use crate::metrics::Metrics;
 use crate::planner::{self, PhaseStats, PhaseTimings, PlanOptions, Variant};
+use crate::trace;
 use convert::{array_2d, grid_cells, point, points_array};
-use numpy::{PyArray2, PyReadonlyArray2};
+use numpy::ndarray::Array3;
+use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -174,7 +176,33 @@ fn py_plan(
     let (width, height, cells) = grid_cells(&grid);
     let start = point("start", start, width, height)?;
     let goal = point("goal", goal, width, height)?;
-    let options = PlanOptions {
+    let options = plan_options(
+        inflate,
+        kl,
+        kd,
+        corner_cutting,
+        literal,
+        cell_size,
+        stop_at_start,
+    );
+    let cells: &[u8] = &cells;
+    let result =
+        py.detach(|| planner::plan(width, height, cells, start, goal, variant, &options))?;
+    plan_result(py, width, height, result)
+}
+
+/// Options of `plan` and `trace` as the core's.
+#[allow(clippy::too_many_arguments)]
+fn plan_options(
+    inflate: usize,
+    kl: Option<f64>,
+    kd: Option<f64>,
+    corner_cutting: bool,
+    literal: bool,
+    cell_size: f64,
+    stop_at_start: bool,
+) -> PlanOptions {
+    PlanOptions {
         inflate,
         lateral_cost: kl,
         diagonal_cost: kd,
@@ -182,18 +210,27 @@ fn py_plan(
         literal,
         cell_size,
         stop_at_start,
-    };
-    let cells: &[u8] = &cells;
-    let result =
-        py.detach(|| planner::plan(width, height, cells, start, goal, variant, &options))?;
+    }
+}
 
+/// The Python view of a plan; the arrays are new, `[y, x]`.
+fn plan_result(
+    py: Python<'_>,
+    width: usize,
+    height: usize,
+    result: planner::Plan,
+) -> PyResult<PyPlanResult> {
     let (steps, timings) = phase_dicts(py, &result.stats, &result.timings)?;
     let metrics = match result.metrics {
         Some(metrics) => Some(Py::new(py, PyMetrics::from(metrics))?),
         None => None,
     };
+    let (start, goal) = (
+        result.lattice.start().unwrap_or_default(),
+        result.lattice.goal().unwrap_or_default(),
+    );
     Ok(PyPlanResult {
-        variant: variant.name().to_string(),
+        variant: result.variant.name().to_string(),
         start,
         goal,
         route: result
@@ -209,6 +246,49 @@ fn py_plan(
         enlarged_cells: result.stats.enlarged_cells,
         shaded_cells: result.stats.shaded_cells,
     })
+}
+
+/// Plans like `plan` and records frames of every phase for an animation: returns the
+/// plan, a uint8 `[frame, y, x]` array of codes (SPEC §1 states, 8 lateral update,
+/// 9 diagonal update, 10 earlier GD, 11 route) and one label per frame.
+#[pyfunction]
+#[pyo3(
+    name = "trace",
+    signature = (grid, start, goal, variant, *, inflate, kl, kd, corner_cutting, literal, cell_size, max_frames)
+)]
+#[allow(clippy::too_many_arguments)]
+fn py_trace<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+    start: (i64, i64),
+    goal: (i64, i64),
+    variant: &str,
+    inflate: usize,
+    kl: Option<f64>,
+    kd: Option<f64>,
+    corner_cutting: bool,
+    literal: bool,
+    cell_size: f64,
+    max_frames: usize,
+) -> PyResult<(PyPlanResult, Bound<'py, PyArray3<u8>>, Vec<String>)> {
+    let variant = Variant::from_name(variant)?;
+    let (width, height, cells) = grid_cells(&grid);
+    let start = point("start", start, width, height)?;
+    let goal = point("goal", goal, width, height)?;
+    let options = plan_options(inflate, kl, kd, corner_cutting, literal, cell_size, false);
+    let cells: &[u8] = &cells;
+    let (result, frames) = py.detach(|| {
+        trace::trace_plan(
+            width, height, cells, start, goal, variant, &options, max_frames,
+        )
+    })?;
+    let labels = frames.iter().map(|frame| frame.label.clone()).collect();
+    let count = frames.len();
+    let flat: Vec<u8> = frames.into_iter().flat_map(|frame| frame.cells).collect();
+    let frames = Array3::from_shape_vec((count, height, width), flat)
+        .expect("every frame holds width x height cells")
+        .into_pyarray(py);
+    Ok((plan_result(py, width, height, result)?, frames, labels))
 }
 
 /// The CA steps and seconds of each phase, as dicts keyed by phase.
@@ -264,15 +344,7 @@ fn py_plan_many<'py>(
             ))
         })
         .collect::<Result<Vec<_>, crate::Error>>()?;
-    let options = PlanOptions {
-        inflate,
-        lateral_cost: kl,
-        diagonal_cost: kd,
-        corner_cutting,
-        literal,
-        cell_size,
-        stop_at_start: false,
-    };
+    let options = plan_options(inflate, kl, kd, corner_cutting, literal, cell_size, false);
     let cells: &[u8] = &cells;
     let summaries =
         py.detach(|| batch::plan_many(width, height, cells, &pairs, &variants, &options))?;
@@ -373,6 +445,7 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add_function(wrap_pyfunction!(py_plan, module)?)?;
     module.add_function(wrap_pyfunction!(py_plan_many, module)?)?;
+    module.add_function(wrap_pyfunction!(py_trace, module)?)?;
     module.add_function(wrap_pyfunction!(py_preprocess, module)?)?;
     module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
     module.add_function(wrap_pyfunction!(variants, module)?)?;

@@ -4,4 +4,4 @@ pub mod enlarge;
 pub mod shade;
 
 pub use enlarge::{enlarge, EnlargeStats};
-pub use shade::{shade_concave, ShadeStats};
+pub use shade::{shade_concave, shade_concave_observed, ShadeStats};

@@ -41,6 +41,15 @@ const CORNER_PATTERNS: [(Direction, [Direction; 3], [Direction; 2]); 4] = {
 /// assert_eq!(lattice.to_ascii(), "#..\n#+.\n###\n");
 /// ```
 pub fn shade_concave(lattice: &mut Lattice) -> ShadeStats {
+    shade_concave_observed(lattice, |_| {})
+}
+
+/// [`shade_concave`], calling `observe` with the lattice after each step that shaded
+/// something (for animations).
+pub fn shade_concave_observed(
+    lattice: &mut Lattice,
+    mut observe: impl FnMut(&Lattice),
+) -> ShadeStats {
     let mut stats = ShadeStats::default();
     let words_per_row = lattice.wall.words_per_row();
     let height = lattice.height();
@@ -109,6 +118,7 @@ pub fn shade_concave(lattice: &mut Lattice) -> ShadeStats {
                 }
             }
         }
+        observe(lattice);
     }
     stats
 }
