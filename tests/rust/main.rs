@@ -1,0 +1,9 @@
+//! Integration tests of caplan: a per-cell reference of the model written from its
+//! specification, properties that the bitboard kernels equal it on random lattices,
+//! an independent Dijkstra oracle, and the specification's worked examples.
+
+mod oracle;
+mod properties;
+mod reference;
+mod spec_examples;
+mod support;
