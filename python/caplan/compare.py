@@ -1,0 +1,271 @@
+"""Comparison runs (SPEC §8): many (start, goal) pairs planned with several variants.
+
+This module returns rows of data; the command line prints them. Points are ``(x, y)``.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from caplan import _core
+from caplan.api import VARIANTS, as_grid
+from caplan.errors import CaplanError
+
+Pair = tuple[tuple[int, int], tuple[int, int]]
+
+#: Pairs planned per call into the core; the progress callback fires between calls.
+CHUNK_PAIRS = 16
+
+
+@dataclass(frozen=True)
+class Run:
+    """One pair planned with every variant: ``results[variant]`` is a dict with
+    ``found``, ``route`` and the metrics (``distance``, ``rotations``, …) when found."""
+
+    index: int
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    results: dict[str, dict[str, Any]]
+
+    @property
+    def found_by_all(self) -> bool:
+        """Whether every variant found a route."""
+        return all(result["found"] for result in self.results.values())
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The runs of one map and their totals."""
+
+    variants: tuple[str, ...]
+    runs: list[Run]
+    options: dict[str, Any] = field(default_factory=dict)
+
+    def totals(self) -> dict[str, dict[str, float]]:
+        """Per variant, the sums of distance, rotations, turning, length and cost over
+        the runs where every variant found a route, and their count."""
+        complete = [run for run in self.runs if run.found_by_all]
+        totals = {}
+        for variant in self.variants:
+            rows = [run.results[variant] for run in complete]
+            totals[variant] = {
+                "runs": len(rows),
+                "distance": float(sum(row["distance"] for row in rows)),
+                "rotations": float(sum(row["rotations"] for row in rows)),
+                "turning_deg": float(sum(row["turning_deg"] for row in rows)),
+                "length": float(sum(row["length"] for row in rows)),
+                "cost": float(sum(row["cost"] for row in rows)),
+            }
+        return totals
+
+    def change_against(self, baseline: str = "PATHP") -> dict[str, dict[str, float]] | None:
+        """Per variant, the change of total distance and rotations against ``baseline``
+        in percent, as the paper reports it; ``None`` when the baseline was not run."""
+        if baseline not in self.variants:
+            return None
+        totals = self.totals()
+        base = totals[baseline]
+        change = {}
+        for variant in self.variants:
+            change[variant] = {
+                key: _percent(totals[variant][key], base[key]) for key in ("distance", "rotations")
+            }
+        return change
+
+    def shading_effect(self) -> dict[str, int] | None:
+        """How shading changed the routes (PATHP+D+S against PATHP+D, runs where both
+        found one): rotations lowered, kept or raised, and distance changed."""
+        if not {"PATHP+D", "PATHP+D+S"} <= set(self.variants):
+            return None
+        effect = {"lowered": 0, "kept": 0, "raised": 0, "distance_changed": 0}
+        for run in self.runs:
+            plain, shaded = run.results["PATHP+D"], run.results["PATHP+D+S"]
+            if not (plain["found"] and shaded["found"]):
+                continue
+            difference = shaded["rotations"] - plain["rotations"]
+            key = "lowered" if difference < 0 else "raised" if difference > 0 else "kept"
+            effect[key] += 1
+            effect["distance_changed"] += shaded["distance"] != plain["distance"]
+        return effect
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One flat row per run and variant (for CSV and JSON)."""
+        rows = []
+        for run in self.runs:
+            for variant in self.variants:
+                result = run.results[variant]
+                rows.append(
+                    {
+                        "run": run.index,
+                        "start_x": run.start[0],
+                        "start_y": run.start[1],
+                        "goal_x": run.goal[0],
+                        "goal_y": run.goal[1],
+                        "variant": variant,
+                        **{key: value for key, value in result.items() if key != "route"},
+                    }
+                )
+        return rows
+
+
+def _percent(value: float, base: float) -> float:
+    if base == 0:
+        return 0.0 if value == 0 else float("inf")
+    return 100.0 * (value - base) / base
+
+
+def canonical_variants(names: Sequence[str]) -> tuple[str, ...]:
+    """The canonical names of variant names or aliases, without repeats.
+
+    Examples
+    --------
+    >>> canonical_variants(["pathp", "ds", "PATHP"])
+    ('PATHP', 'PATHP+D+S')
+    """
+    seen: list[str] = []
+    for name in names:
+        canonical = _core.canonical_variant(name)
+        if canonical not in seen:
+            seen.append(canonical)
+    if not seen:
+        raise ValueError(f"no variant given; valid variants: {', '.join(VARIANTS)}")
+    return tuple(seen)
+
+
+def candidate_cells(grid: Any, variants: Sequence[str], inflate: int) -> np.ndarray:
+    """``(x, y)`` of the cells free after the most restrictive preprocessing of the
+    variants (phases 1 and 2 of each), as an ``(N, 2)`` array."""
+    cells = as_grid(grid)
+    free = np.ones(cells.shape, bool)
+    for variant in variants:
+        free &= _core.preprocess(cells, variant, inflate=inflate) == 0
+    ys, xs = np.nonzero(free)
+    return np.stack([xs, ys], axis=1)
+
+
+def _plan_pairs(
+    cells: np.ndarray,
+    pairs: list[Pair],
+    variants: tuple[str, ...],
+    options: dict[str, Any],
+    progress: Callable[[int], None] | None,
+) -> list[dict[str, dict[str, Any]]]:
+    """Per pair, ``{variant: result}``, planned in chunks so progress can be shown."""
+    out: list[dict[str, dict[str, Any]]] = []
+    for first in range(0, len(pairs), CHUNK_PAIRS):
+        chunk = pairs[first : first + CHUNK_PAIRS]
+        plans = _core.plan_many(cells, chunk, list(variants), **options)
+        for offset in range(len(chunk)):
+            results = {}
+            for plan in plans[offset * len(variants) : (offset + 1) * len(variants)]:
+                result: dict[str, Any] = {"found": plan["found"], "route": plan["route"]}
+                if plan["metrics"] is not None:
+                    result.update(plan["metrics"].to_dict())
+                result["shading_dropped"] = plan["shading_dropped"]
+                results[plan["variant"]] = result
+            out.append(results)
+        if progress is not None:
+            progress(len(chunk))
+    return out
+
+
+def compare(
+    grid: Any,
+    *,
+    pairs: int | Sequence[Pair] = 50,
+    seed: int = 0,
+    variants: Sequence[str] = VARIANTS,
+    inflate: int = 1,
+    kl: float | None = None,
+    kd: float | None = None,
+    corner_cutting: bool = True,
+    literal: bool = False,
+    cell_size: float | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> Comparison:
+    """Plan pairs with every variant and collect the runs (SPEC §8).
+
+    Parameters
+    ----------
+    grid
+        2-D integer array ``[y, x]``: 0 free, 1 wall, 2 obstacle.
+    pairs
+        A number of random pairs, drawn (seeded) uniformly from the cells free after
+        the most restrictive preprocessing of the variants, start ≠ goal, keeping only
+        pairs with a route in every variant; or explicit ``((x, y), (x, y))`` pairs
+        (e.g. from a Moving AI scenario file), all kept.
+    progress
+        Called with the number of pairs just planned.
+
+    Raises
+    ------
+    CaplanError
+        When not enough random pairs with a route in every variant exist.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> grid = np.zeros((20, 30), np.uint8)
+    >>> result = compare(grid, pairs=5, seed=1)
+    >>> len(result.runs), result.variants
+    (5, ('PATHP', 'PATHP+D', 'PATHP+D+S'))
+    """
+    cells = as_grid(grid)
+    names = canonical_variants(list(variants))
+    steps = operator.index(inflate)
+    options = {
+        "inflate": steps,
+        "kl": None if kl is None else float(kl),
+        "kd": None if kd is None else float(kd),
+        "corner_cutting": bool(corner_cutting),
+        "literal": bool(literal),
+        "cell_size": 1.0 if cell_size is None else float(cell_size),
+    }
+    settings = {**options, "seed": seed, "variants": list(names)}
+    if not isinstance(pairs, int):
+        explicit = [((int(s[0]), int(s[1])), (int(g[0]), int(g[1]))) for s, g in pairs]
+        results = _plan_pairs(cells, explicit, names, options, progress)
+        runs = [
+            Run(index, start, goal, result)
+            for index, ((start, goal), result) in enumerate(zip(explicit, results, strict=True))
+        ]
+        return Comparison(names, runs, settings)
+
+    wanted = operator.index(pairs)
+    if wanted < 1:
+        raise ValueError(f"pairs must be at least 1, not {pairs}")
+    candidates = candidate_cells(cells, names, steps)
+    if len(candidates) < 2:
+        raise CaplanError(
+            f"the map has {len(candidates)} free cell(s) after preprocessing; "
+            "a pair needs two (try --inflate 0)"
+        )
+    rng = np.random.default_rng(seed)
+    runs: list[Run] = []
+    attempts = 0
+    while len(runs) < wanted:
+        if attempts > 50 * wanted:
+            raise CaplanError(
+                f"found only {len(runs)} of {wanted} random pairs with a route in every "
+                f"variant after {attempts} tries (the free cells are not connected enough)"
+            )
+        batch = max(CHUNK_PAIRS, wanted - len(runs))
+        drawn = rng.integers(0, len(candidates), size=(batch, 2))
+        drawn = drawn[drawn[:, 0] != drawn[:, 1]]
+        batch_pairs = [
+            (tuple(map(int, candidates[a])), tuple(map(int, candidates[b]))) for a, b in drawn
+        ]
+        attempts += len(batch_pairs)
+        for (start, goal), results in zip(
+            batch_pairs, _plan_pairs(cells, batch_pairs, names, options, None), strict=True
+        ):
+            if len(runs) < wanted and all(result["found"] for result in results.values()):
+                runs.append(Run(len(runs), start, goal, results))
+                if progress is not None:
+                    progress(1)
+    return Comparison(names, runs, settings)
