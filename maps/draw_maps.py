@@ -15,7 +15,7 @@ from PIL import Image, PngImagePlugin
 FREE, WALL, OBSTACLE, START, GOAL = 0, 1, 2, 5, 6
 COLOURS = {
     FREE: (255, 255, 255),
-    WALL: (0, 170, 0),
+    WALL: (0, 128, 0),
     OBSTACLE: (0, 0, 0),
     START: (255, 220, 0),
     GOAL: (0, 0, 255),
