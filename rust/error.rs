@@ -45,7 +45,7 @@ pub enum Error {
         height: usize,
     },
     /// An endpoint lies on a wall or an obstacle.
-    #[error("{endpoint} ({x}, {y}) is on a {state} cell")]
+    #[error("{endpoint} ({x}, {y}) is on {state} cell")]
     Blocked {
         /// `start` or `goal`.
         endpoint: &'static str,
@@ -53,7 +53,7 @@ pub enum Error {
         x: usize,
         /// Row.
         y: usize,
-        /// `wall` or `obstacle`.
+        /// `a wall` or `an obstacle`.
         state: &'static str,
     },
     /// A fixed-point iteration exceeded its cap.

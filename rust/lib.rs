@@ -24,6 +24,7 @@ pub mod bits;
 pub mod diffusion;
 pub mod error;
 pub mod lattice;
+pub mod mapping;
 pub mod metrics;
 pub mod planner;
 pub mod route;

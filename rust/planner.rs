@@ -208,8 +208,8 @@ pub fn map_lattice(
             });
         }
         let state = match cells[y * width + x] {
-            1 => Some("wall"),
-            2 => Some("obstacle"),
+            1 => Some("a wall"),
+            2 => Some("an obstacle"),
             _ => None,
         };
         if let Some(state) = state {
@@ -413,7 +413,7 @@ mod tests {
             blocked,
             Err(Error::Blocked {
                 endpoint: "goal",
-                state: "obstacle",
+                state: "an obstacle",
                 ..
             })
         ));

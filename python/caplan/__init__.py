@@ -8,6 +8,7 @@ from caplan import io
 from caplan._core import __version__
 from caplan.api import VARIANTS, Metrics, PlanResult, Trace, goal_distance, plan, trace
 from caplan.errors import CaplanError, ConvergenceError, EndpointError, InvalidMapError
+from caplan.io import MapData, load_map
 
 __all__ = [
     "VARIANTS",
@@ -15,12 +16,14 @@ __all__ = [
     "ConvergenceError",
     "EndpointError",
     "InvalidMapError",
+    "MapData",
     "Metrics",
     "PlanResult",
     "Trace",
     "__version__",
     "goal_distance",
     "io",
+    "load_map",
     "plan",
     "trace",
 ]

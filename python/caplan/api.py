@@ -43,9 +43,7 @@ def as_grid(grid: Any) -> np.ndarray:
     """
     array = np.asarray(grid)
     if array.dtype.kind not in "biu":
-        raise TypeError(
-            f"grid must hold integers (0 free, 1 wall, 2 obstacle), not {array.dtype}"
-        )
+        raise TypeError(f"grid must hold integers (0 free, 1 wall, 2 obstacle), not {array.dtype}")
     if array.ndim != 2:
         raise InvalidMapError(f"the map must be 2-D [y, x], not {array.ndim}-D")
     if array.size == 0:

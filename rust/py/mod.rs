@@ -418,6 +418,20 @@ fn py_goal_distance<'py>(
     Ok(array_2d(py, width, height, field.into_values()))
 }
 
+/// The map with the blocked regions that touch its border turned into walls (1) and
+/// the other blocked cells into obstacles (2).
+#[pyfunction]
+#[pyo3(name = "border_walls")]
+fn py_border_walls<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+) -> PyResult<Bound<'py, PyArray2<u8>>> {
+    let (width, height, cells) = grid_cells(&grid);
+    let cells: &[u8] = &cells;
+    let walls = py.detach(|| crate::mapping::border_walls(width, height, cells));
+    Ok(array_2d(py, width, height, walls))
+}
+
 /// The canonical variant names, in the paper's order.
 #[pyfunction]
 fn variants() -> Vec<&'static str> {
@@ -448,6 +462,7 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(py_trace, module)?)?;
     module.add_function(wrap_pyfunction!(py_preprocess, module)?)?;
     module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
+    module.add_function(wrap_pyfunction!(py_border_walls, module)?)?;
     module.add_function(wrap_pyfunction!(variants, module)?)?;
     module.add_function(wrap_pyfunction!(variant_aliases, module)?)?;
     module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
