@@ -85,6 +85,7 @@ def plan_many(
     corner_cutting: bool,
     literal: bool,
     cell_size: float,
+    stop_at_start: bool = False,
 ) -> list[dict[str, object]]: ...
 def preprocess(
     grid: npt.NDArray[np.uint8], variant: str, *, inflate: int

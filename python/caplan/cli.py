@@ -596,20 +596,23 @@ def render_command(
         stderr.print(f"goal distance from 0 to {finite.max() if finite.size else math.inf:g}")
     else:
         grid = caplan.api.as_grid(data.grid)
-        if phase == "map":
-            lattice = grid.copy()
+        shown_variant = variant_name if phase == "shaded" or variant_name == "PATHP" else "PATHP+D"
+        if phase != "map" and data.start is not None and data.goal is not None:
+            # With endpoints, show the lattice the planner really uses (they are never
+            # enlarged or shaded).
+            lattice = caplan.plan(
+                grid, data.start, data.goal, shown_variant, inflate=inflate
+            ).lattice.copy()
         else:
-            shading_variant = variant_name if phase == "shaded" else "PATHP+D"
-            if variant_name == "PATHP":
-                shading_variant = "PATHP"
-            lattice = _core.preprocess(grid, shading_variant, inflate=inflate)
-        for point, code in ((data.start, 5), (data.goal, 6)):
-            if (
-                point is not None
-                and 0 <= point[1] < lattice.shape[0]
-                and 0 <= point[0] < lattice.shape[1]
-            ):
-                lattice[point[1], point[0]] = code
+            lattice = (
+                grid.copy()
+                if phase == "map"
+                else _core.preprocess(grid, shown_variant, inflate=inflate)
+            )
+            height, width = lattice.shape
+            for point, code in ((data.start, 5), (data.goal, 6)):
+                if point is not None and 0 <= point[0] < width and 0 <= point[1] < height:
+                    lattice[point[1], point[0]] = code
         picture = render.render_lattice(lattice, scale=scale)
     render.save_png(picture, output, overwrite=overwrite)
     stderr.print(f"wrote {output}")

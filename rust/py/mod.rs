@@ -315,7 +315,7 @@ fn phase_dicts<'py>(
 #[pyfunction]
 #[pyo3(
     name = "plan_many",
-    signature = (grid, pairs, variants, *, inflate, kl, kd, corner_cutting, literal, cell_size)
+    signature = (grid, pairs, variants, *, inflate, kl, kd, corner_cutting, literal, cell_size, stop_at_start=false)
 )]
 #[allow(clippy::too_many_arguments)]
 fn py_plan_many<'py>(
@@ -329,6 +329,7 @@ fn py_plan_many<'py>(
     corner_cutting: bool,
     literal: bool,
     cell_size: f64,
+    stop_at_start: bool,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let variants = variants
         .iter()
@@ -344,7 +345,7 @@ fn py_plan_many<'py>(
             ))
         })
         .collect::<Result<Vec<_>, crate::Error>>()?;
-    let options = plan_options(inflate, kl, kd, corner_cutting, literal, cell_size, false);
+    let options = plan_options(inflate, kl, kd, corner_cutting, literal, cell_size, stop_at_start);
     let cells: &[u8] = &cells;
     let summaries =
         py.detach(|| batch::plan_many(width, height, cells, &pairs, &variants, &options))?;

@@ -120,15 +120,49 @@ def test_sample(shared_data: Path, movingai_map: str) -> None:
     assert not failed, f"{movingai_map}: {len(failed)}/{len(picks)} wrong:\n" + "\n".join(failed)
 
 
+#: Scenarios planned per call of the parallel batch planner in the slow run.
+BATCH = 64
+
+
+def check_batch(grid: np.ndarray, scenarios: Sequence[Scenario], first: int) -> list[str]:
+    """Plan scenarios in parallel in the core (the diffusion stops once the start has
+    its GD, which leaves the route unchanged) and describe what is wrong."""
+    plans = caplan._core.plan_many(
+        grid,
+        [(scenario.start, scenario.goal) for scenario in scenarios],
+        ["PATHP+D"],
+        inflate=0,
+        kl=None,
+        kd=math.sqrt(2),
+        corner_cutting=False,
+        literal=False,
+        cell_size=1.0,
+        stop_at_start=True,
+    )
+    problems = []
+    for offset, (scenario, plan) in enumerate(zip(scenarios, plans, strict=True)):
+        label = f"scenario #{first + offset + 1} (optimal {scenario.optimal_length})"
+        if plan["metrics"] is None:
+            problems.append(f"{label}: no route")
+            continue
+        cost = plan["metrics"].cost
+        if not math.isclose(
+            cost, scenario.optimal_length, rel_tol=RELATIVE_TOLERANCE, abs_tol=1e-9
+        ):
+            problems.append(f"{label}: cost {cost!r}")
+        problem = route_problem(grid, plan["route"], scenario)
+        if problem:
+            problems.append(f"{label}: {problem}")
+    return problems
+
+
 @pytest.mark.slow
 def test_every_scenario(shared_data: Path, movingai_map: str) -> None:
     grid, scenarios = load(shared_data, movingai_map)
     clock = time.perf_counter()
     failed = []
-    for index, scenario in enumerate(scenarios):
-        problem = check_scenario(grid, scenario, index + 1)
-        if problem:
-            failed.append(problem)
+    for first in range(0, len(scenarios), BATCH):
+        failed.extend(check_batch(grid, scenarios[first : first + BATCH], first))
     seconds = time.perf_counter() - clock
     summary = f"{movingai_map}: {len(failed)}/{len(scenarios)} wrong in {seconds:.1f} s"
     assert not failed, summary + ":\n" + "\n".join(failed[:20])
