@@ -19,6 +19,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod astar;
 pub mod batch;
 pub mod bits;
 pub mod diffusion;

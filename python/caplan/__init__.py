@@ -6,7 +6,7 @@ core with bitboard kernels. Points are ``(x, y)``; arrays are indexed ``[y, x]``
 
 from caplan import io
 from caplan._core import __version__
-from caplan.api import VARIANTS, Metrics, PlanResult, Trace, goal_distance, plan, trace
+from caplan.api import VARIANTS, Metrics, PlanResult, Trace, astar, goal_distance, plan, trace
 from caplan.errors import CaplanError, ConvergenceError, EndpointError, InvalidMapError
 from caplan.io import MapData, load_map
 
@@ -21,6 +21,7 @@ __all__ = [
     "PlanResult",
     "Trace",
     "__version__",
+    "astar",
     "goal_distance",
     "io",
     "load_map",

@@ -115,3 +115,14 @@ def trace(
     max_frames: int,
 ) -> tuple[PlanResult, npt.NDArray[np.uint8], list[str]]: ...
 def border_walls(grid: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]: ...
+def astar(
+    grid: npt.NDArray[np.uint8],
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    *,
+    inflate: int,
+    kl: float | None,
+    kd: float | None,
+    corner_cutting: bool,
+    cell_size: float,
+) -> PlanResult: ...

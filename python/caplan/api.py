@@ -179,6 +179,50 @@ def plan(
     )
 
 
+def astar(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    inflate: int = 1,
+    kl: float = 1.0,
+    kd: float = 1.5,
+    corner_cutting: bool = True,
+    cell_size: float | None = None,
+) -> PlanResult:
+    """Plan with an optimal 8-connected A* instead of the CA model, for comparison.
+
+    Same lattice as PATHP+D (``inflate`` enlargement steps, walls and obstacles
+    distinct, no shading) and the same costs; the heuristic is the octile distance with
+    those costs (consistent, so the route is optimal). The search runs from the goal,
+    so ``goal_distance`` holds the exact goal distance of the cells it closed (``inf``
+    elsewhere); ``steps["diffuse"]`` counts the cells expanded. ``variant`` is ``"A*"``.
+
+    Examples
+    --------
+    >>> import numpy as np, caplan
+    >>> grid = np.zeros((10, 10), np.uint8)
+    >>> a = caplan.astar(grid, (0, 0), (9, 5), inflate=0)
+    >>> a.metrics.cost == caplan.plan(grid, (0, 0), (9, 5), "PATHP+D", inflate=0).metrics.cost
+    True
+    """
+    cells = as_grid(grid)
+    steps = operator.index(inflate)
+    if steps < 0:
+        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
+    size = 1.0 if cell_size is None else float(cell_size)
+    return _core.astar(
+        cells,
+        as_point("start", start),
+        as_point("goal", goal),
+        inflate=steps,
+        kl=_cost("kl", kl),
+        kd=_cost("kd", kd),
+        corner_cutting=bool(corner_cutting),
+        cell_size=size,
+    )
+
+
 @dataclass(frozen=True)
 class Trace:
     """A plan with the frames of its phases, for animations.

@@ -291,6 +291,67 @@ fn py_trace<'py>(
     Ok((plan_result(py, width, height, result)?, frames, labels))
 }
 
+/// An optimal 8-connected A* (searching from the goal, octile heuristic) on the
+/// lattice after `inflate` enlargement steps: not the CA model, the comparison for it.
+/// `steps["diffuse"]` counts the cells expanded.
+#[pyfunction]
+#[pyo3(
+    name = "astar",
+    signature = (grid, start, goal, *, inflate, kl, kd, corner_cutting, cell_size)
+)]
+#[allow(clippy::too_many_arguments)]
+fn py_astar(
+    py: Python<'_>,
+    grid: PyReadonlyArray2<'_, u8>,
+    start: (i64, i64),
+    goal: (i64, i64),
+    inflate: usize,
+    kl: Option<f64>,
+    kd: Option<f64>,
+    corner_cutting: bool,
+    cell_size: f64,
+) -> PyResult<PyPlanResult> {
+    let (width, height, cells) = grid_cells(&grid);
+    let start = point("start", start, width, height)?;
+    let goal = point("goal", goal, width, height)?;
+    let options = plan_options(inflate, kl, kd, corner_cutting, false, cell_size, false);
+    let cells: &[u8] = &cells;
+    let found = py.detach(|| crate::astar::astar(width, height, cells, start, goal, &options))?;
+    let stats = PhaseStats {
+        enlarge_steps: inflate,
+        diffuse_steps: found.expanded,
+        route_steps: found.metrics.map_or(0, |metrics| metrics.moves),
+        ..PhaseStats::default()
+    };
+    let seconds = PhaseTimings {
+        enlarge: found.seconds.0,
+        diffuse: found.seconds.1,
+        ..PhaseTimings::default()
+    };
+    let (steps, timings) = phase_dicts(py, &stats, &seconds)?;
+    let metrics = match found.metrics {
+        Some(metrics) => Some(Py::new(py, PyMetrics::from(metrics))?),
+        None => None,
+    };
+    Ok(PyPlanResult {
+        variant: "A*".to_string(),
+        start,
+        goal,
+        route: found
+            .route
+            .as_ref()
+            .map(|route| points_array(py, &route.cells).unbind()),
+        metrics,
+        goal_distance: array_2d(py, width, height, found.goal_distance).unbind(),
+        lattice: array_2d(py, width, height, found.lattice.codes()).unbind(),
+        shading_dropped: false,
+        steps: steps.unbind(),
+        timings: timings.unbind(),
+        enlarged_cells: 0,
+        shaded_cells: 0,
+    })
+}
+
 /// The CA steps and seconds of each phase, as dicts keyed by phase.
 fn phase_dicts<'py>(
     py: Python<'py>,
@@ -345,7 +406,15 @@ fn py_plan_many<'py>(
             ))
         })
         .collect::<Result<Vec<_>, crate::Error>>()?;
-    let options = plan_options(inflate, kl, kd, corner_cutting, literal, cell_size, stop_at_start);
+    let options = plan_options(
+        inflate,
+        kl,
+        kd,
+        corner_cutting,
+        literal,
+        cell_size,
+        stop_at_start,
+    );
     let cells: &[u8] = &cells;
     let summaries =
         py.detach(|| batch::plan_many(width, height, cells, &pairs, &variants, &options))?;
@@ -461,6 +530,7 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(py_plan, module)?)?;
     module.add_function(wrap_pyfunction!(py_plan_many, module)?)?;
     module.add_function(wrap_pyfunction!(py_trace, module)?)?;
+    module.add_function(wrap_pyfunction!(py_astar, module)?)?;
     module.add_function(wrap_pyfunction!(py_preprocess, module)?)?;
     module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
     module.add_function(wrap_pyfunction!(py_border_walls, module)?)?;
