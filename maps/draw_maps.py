@@ -1,8 +1,8 @@
-"""Draw the bundled palette maps: ``python maps/draw_maps.py`` rewrites the PNGs here.
+"""Draw the bundled palette maps: ``python maps/draw_maps.py`` rewrites the PNGs here
+from the descriptions in ``caplan.environments``.
 
 Palette (the paper's colours): white free, green wall, black obstacle, yellow start,
-blue goal. Each map is described below as rectangles of cells, ``(x0, y0, x1, y1)``
-inclusive, so the drawings are reproducible and easy to edit.
+blue goal; E3's cell size goes into the PNG's ``cell_size`` text chunk.
 """
 
 from __future__ import annotations
@@ -10,161 +10,26 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from caplan.environments import CELL_SIZES, DRAWINGS
+from caplan.io import PALETTE
 from PIL import Image, PngImagePlugin
 
-FREE, WALL, OBSTACLE, START, GOAL = 0, 1, 2, 5, 6
-COLOURS = {
-    FREE: (255, 255, 255),
-    WALL: (0, 128, 0),
-    OBSTACLE: (0, 0, 0),
-    START: (255, 220, 0),
-    GOAL: (0, 0, 255),
-}
 HERE = Path(__file__).resolve().parent
+CODES = {"free": 0, "wall": 1, "obstacle": 2, "start": 5, "goal": 6}
 
 
-def blank(width: int, height: int) -> np.ndarray:
-    """A room of ``width`` × ``height`` cells with a one-cell wall border."""
-    cells = np.zeros((height, width), np.uint8)
-    cells[0, :] = cells[-1, :] = cells[:, 0] = cells[:, -1] = WALL
-    return cells
-
-
-def fill(cells: np.ndarray, state: int, *boxes: tuple[int, int, int, int]) -> None:
-    """Set every cell of the inclusive boxes ``(x0, y0, x1, y1)`` to ``state``."""
-    for x0, y0, x1, y1 in boxes:
-        cells[y0 : y1 + 1, x0 : x1 + 1] = state
-
-
-def save(cells: np.ndarray, name: str, cell_size: float | None = None) -> None:
-    """Write ``cells`` as a palette PNG named ``name``; the cell size in metres, if
-    any, goes into the PNG's ``cell_size`` text chunk, where the loader reads it."""
+def save(cells: np.ndarray, path: Path, cell_size: float | None = None) -> None:
+    """Write ``cells`` as a palette PNG, with the cell size in metres, if any."""
     pixels = np.zeros((*cells.shape, 3), np.uint8)
-    for code, colour in COLOURS.items():
-        pixels[cells == code] = colour
+    for name, code in CODES.items():
+        pixels[cells == code] = PALETTE[name]
     info = PngImagePlugin.PngInfo()
     if cell_size is not None:
         info.add_text("cell_size", f"{cell_size}")
-    Image.fromarray(pixels, "RGB").save(HERE / name, pnginfo=info)
+    Image.fromarray(pixels, "RGB").save(path, pnginfo=info)
 
-
-def demo() -> np.ndarray:
-    """40 × 30: two rooms joined by a door, an L of obstacles and a U-shaped cluster."""
-    cells = blank(40, 30)
-    fill(cells, WALL, (20, 0, 20, 11), (20, 17, 20, 29))  # dividing wall, door at y 12..16
-    fill(cells, OBSTACLE, (6, 6, 7, 18), (6, 17, 14, 18))  # L-shape, opening north-east
-    fill(cells, OBSTACLE, (27, 8, 28, 20), (35, 8, 36, 20), (27, 19, 36, 20))  # U, open north
-    cells[24, 3] = START
-    cells[4, 37] = GOAL
-    return cells
-
-
-def cluster() -> np.ndarray:
-    """24 × 18: three separate obstacles whose concave gaps shading merges into one
-    compact region (the paper's Fig. 4)."""
-    cells = blank(24, 18)
-    fill(cells, OBSTACLE, (6, 5, 8, 12), (9, 10, 15, 12), (15, 4, 17, 9))
-    cells[15, 2] = START
-    cells[2, 21] = GOAL
-    return cells
-
-
-def environment_e1() -> np.ndarray:
-    """E1, 100 × 100: five long rooms stacked, joined by 5-cell doors at alternating
-    ends, so the route from the start (top left) to the goal (bottom right) crosses
-    every room; each room holds obstacles the route weaves around, among them concave
-    clusters (an L, a U opening towards the route, three obstacles forming a pocket)."""
-    cells = blank(100, 100)
-    # Horizontal walls between the rooms, doors at alternating ends.
-    fill(cells, WALL, (0, 20, 89, 20), (95, 20, 99, 20))
-    fill(cells, WALL, (0, 40, 4, 40), (10, 40, 99, 40))
-    fill(cells, WALL, (0, 60, 89, 60), (95, 60, 99, 60))
-    fill(cells, WALL, (0, 80, 4, 80), (10, 80, 99, 80))
-    # Room 3 is split in two by a wall with a door.
-    fill(cells, WALL, (50, 41, 50, 44), (50, 50, 50, 59))
-    # Room 1: bars hanging from the top and standing on the bottom, and an L.
-    fill(cells, OBSTACLE, (18, 1, 20, 12), (36, 8, 38, 19), (54, 1, 56, 12))
-    fill(cells, OBSTACLE, (70, 6, 72, 15), (72, 13, 80, 15))
-    # Room 2: three obstacles whose gaps form one concave pocket (as the paper's Fig. 4),
-    # a U opening east and a row of blocks.
-    fill(cells, OBSTACLE, (60, 25, 62, 33), (63, 31, 68, 33), (68, 24, 70, 29))
-    fill(cells, OBSTACLE, (30, 24, 40, 25), (30, 26, 31, 35), (30, 34, 40, 35))
-    fill(cells, OBSTACLE, (14, 26, 17, 29), (20, 31, 23, 34))
-    # Room 3: an L on each side of the split and a T.
-    fill(cells, OBSTACLE, (15, 44, 17, 55), (17, 53, 27, 55))
-    fill(cells, OBSTACLE, (62, 43, 80, 45), (70, 46, 72, 54))
-    # Room 4: a U opening west, a cluster of three bars.
-    fill(cells, OBSTACLE, (60, 64, 72, 65), (71, 66, 72, 75), (60, 74, 72, 75))
-    fill(cells, OBSTACLE, (25, 64, 27, 72), (30, 69, 32, 77), (35, 64, 37, 72))
-    # Room 5: scattered blocks and an L near the goal.
-    fill(cells, OBSTACLE, (20, 84, 24, 88), (40, 90, 44, 95), (58, 83, 61, 87))
-    fill(cells, OBSTACLE, (75, 86, 77, 97), (77, 86, 85, 88))
-    cells[5, 3] = START
-    cells[94, 95] = GOAL
-    return cells
-
-
-def environment_e2() -> np.ndarray:
-    """E2, 100 × 100: a 3 × 3 grid of rooms whose 5-cell doors make a serpentine from
-    the top-left room (start) to the bottom-right room (goal), with obstacle clusters
-    in every room."""
-    cells = blank(100, 100)
-    fill(cells, WALL, (33, 0, 33, 99), (66, 0, 66, 99), (0, 33, 99, 33), (0, 66, 99, 66))
-    doors = [
-        (33, 10, 33, 14),  # top-left -> top-middle
-        (66, 20, 66, 24),  # top-middle -> top-right
-        (80, 33, 84, 33),  # top-right -> middle-right
-        (66, 45, 66, 49),  # middle-right -> centre
-        (33, 55, 33, 59),  # centre -> middle-left
-        (10, 66, 14, 66),  # middle-left -> bottom-left
-        (33, 80, 33, 84),  # bottom-left -> bottom-middle
-        (66, 75, 66, 79),  # bottom-middle -> bottom-right
-    ]
-    fill(cells, FREE, *doors)
-    fill(cells, OBSTACLE, (10, 18, 24, 20), (22, 8, 24, 17))  # L
-    fill(cells, OBSTACLE, (42, 6, 44, 14), (45, 12, 52, 14), (54, 6, 56, 12))  # pocket of three
-    fill(cells, OBSTACLE, (75, 8, 90, 9), (75, 10, 76, 22), (75, 21, 90, 22))  # U opening east
-    fill(cells, OBSTACLE, (76, 42, 78, 56), (84, 48, 92, 50))
-    fill(cells, OBSTACLE, (42, 40, 56, 42), (42, 43, 44, 52), (54, 43, 56, 52))  # U opening south
-    fill(cells, OBSTACLE, (8, 40, 12, 44), (20, 46, 24, 50), (8, 52, 12, 56))
-    fill(cells, OBSTACLE, (18, 72, 20, 90), (21, 88, 28, 90))  # L
-    fill(cells, OBSTACLE, (42, 72, 46, 76), (50, 84, 58, 86), (56, 76, 58, 83))
-    fill(cells, OBSTACLE, (74, 84, 80, 86), (74, 87, 76, 92), (84, 70, 86, 80))
-    cells[4, 4] = START
-    cells[95, 95] = GOAL
-    return cells
-
-
-#: E3's cells are 7 cm squares (the paper's e-puck arena).
-E3_CELL_SIZE = 0.07
-
-
-def environment_e3() -> np.ndarray:
-    """E3, 70 × 45 cells of 7 cm: three rooms side by side, open at alternating ends,
-    with obstacle clusters; the route goes down, up and down again."""
-    cells = blank(70, 45)
-    fill(cells, WALL, (23, 0, 23, 34), (46, 10, 46, 44))
-    fill(cells, OBSTACLE, (6, 12, 8, 22), (9, 20, 15, 22))  # L
-    fill(cells, OBSTACLE, (12, 28, 18, 29), (17, 30, 18, 36))
-    fill(cells, OBSTACLE, (29, 14, 31, 24), (32, 22, 37, 24), (37, 12, 39, 18))  # pocket
-    fill(cells, OBSTACLE, (30, 32, 38, 33))
-    fill(cells, OBSTACLE, (52, 16, 62, 17), (52, 18, 53, 26), (52, 26, 62, 27))  # U opening east
-    fill(cells, OBSTACLE, (56, 34, 59, 37))
-    cells[4, 4] = START
-    cells[40, 65] = GOAL
-    return cells
-
-
-MAPS = {
-    "demo.png": demo,
-    "cluster.png": cluster,
-    "E1.png": environment_e1,
-    "E2.png": environment_e2,
-    "E3.png": environment_e3,
-}
-CELL_SIZES = {"E3.png": E3_CELL_SIZE}
 
 if __name__ == "__main__":
-    for name, draw in MAPS.items():
-        save(draw(), name, CELL_SIZES.get(name))
-        print(f"wrote maps/{name}")
+    for name, draw in DRAWINGS.items():
+        save(draw(), HERE / f"{name}.png", CELL_SIZES.get(name))
+        print(f"wrote maps/{name}.png")
