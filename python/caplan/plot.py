@@ -33,6 +33,42 @@ def _colour(variant: str) -> tuple[float, float, float]:
     return red / 255, green / 255, blue / 255
 
 
+def _draw_runs(distance_axis: Any, rotation_axis: Any, comparison: Comparison, name: str) -> None:
+    """Fig. 10: distance and rotations per run, one series per variant."""
+    runs = [run for run in comparison.runs if run.found_by_all]
+    numbers = [run.index + 1 for run in runs]
+    for variant in comparison.variants:
+        style = {"color": _colour(variant), "label": variant, "markersize": 3, "linewidth": 1}
+        distance_axis.plot(
+            numbers, [run.results[variant]["distance"] for run in runs], "o-", **style
+        )
+        rotation_axis.plot(
+            numbers, [run.results[variant]["rotations"] for run in runs], "o-", **style
+        )
+    distance_axis.set(title=f"{name}: distance per run", xlabel="run", ylabel="distance")
+    rotation_axis.set(title=f"{name}: rotations per run", xlabel="run", ylabel="rotations")
+    distance_axis.legend()
+    rotation_axis.legend()
+
+
+def _draw_totals(axis: Any, comparison: Comparison, name: str) -> None:
+    """Fig. 11: total distance and rotations per variant."""
+    totals = comparison.totals()
+    variants = list(comparison.variants)
+    positions = list(range(len(variants)))
+    width = 0.38
+    for offset, key, grey in ((-width / 2, "distance", "0.35"), (width / 2, "rotations", "0.75")):
+        bars = axis.bar(
+            [p + offset for p in positions], [totals[v][key] for v in variants], width,
+            label=key, color=grey,
+        )  # fmt: skip
+        axis.bar_label(bars, fmt="%g", fontsize=7)
+    axis.set_xticks(positions, variants)
+    runs = totals[variants[0]]["runs"] if variants else 0
+    axis.set(title=f"{name}: totals over {runs} runs")
+    axis.legend()
+
+
 def comparison_figure(comparisons: list[tuple[str, Comparison]]) -> Any:
     """One row per map: distance per run, rotations per run, and the totals."""
     pyplot = require_matplotlib()
@@ -40,57 +76,49 @@ def comparison_figure(comparisons: list[tuple[str, Comparison]]) -> Any:
         len(comparisons), 3, figsize=(15, 4 * len(comparisons)), squeeze=False
     )
     for row, (source, comparison) in enumerate(comparisons):
-        distance_axis, rotation_axis, total_axis = axes[row]
-        runs = [run for run in comparison.runs if run.found_by_all]
-        numbers = [run.index + 1 for run in runs]
-        for variant in comparison.variants:
-            colour = _colour(variant)
-            distance_axis.plot(
-                numbers, [run.results[variant]["distance"] for run in runs], "o-",
-                color=colour, label=variant, markersize=3, linewidth=1,
-            )  # fmt: skip
-            rotation_axis.plot(
-                numbers, [run.results[variant]["rotations"] for run in runs], "o-",
-                color=colour, label=variant, markersize=3, linewidth=1,
-            )  # fmt: skip
         name = Path(source).name
-        distance_axis.set(title=f"{name}: distance per run", xlabel="run", ylabel="distance")
-        rotation_axis.set(title=f"{name}: rotations per run", xlabel="run", ylabel="rotations")
-        distance_axis.legend()
-        rotation_axis.legend()
-        totals = comparison.totals()
-        variants = list(comparison.variants)
-        positions = range(len(variants))
-        width = 0.38
-        total_axis.bar(
-            [p - width / 2 for p in positions],
-            [totals[v]["distance"] for v in variants],
-            width,
-            label="distance",
-            color="0.35",
-        )
-        total_axis.bar(
-            [p + width / 2 for p in positions],
-            [totals[v]["rotations"] for v in variants],
-            width,
-            label="rotations",
-            color="0.75",
-        )
-        total_axis.set_xticks(list(positions), variants)
-        total_axis.set(title=f"{name}: totals over {len(runs)} runs")
-        total_axis.legend()
+        _draw_runs(axes[row][0], axes[row][1], comparison, name)
+        _draw_totals(axes[row][2], comparison, name)
     figure.tight_layout()
     return figure
+
+
+def _write(figure: Any, path: str | Path, overwrite: bool) -> None:
+    target = Path(path)
+    if target.exists() and not overwrite:
+        raise FileExistsError(f"{target} exists; pass --overwrite to replace it")
+    pyplot = require_matplotlib()
+    figure.savefig(target, dpi=110)
+    pyplot.close(figure)
 
 
 def save_comparison_charts(
     comparisons: list[tuple[str, Comparison]], path: str | Path, *, overwrite: bool = False
 ) -> None:
     """Write :func:`comparison_figure` to ``path`` (PNG, SVG or PDF by its suffix)."""
-    target = Path(path)
-    if target.exists() and not overwrite:
-        raise FileExistsError(f"{target} exists; pass --overwrite to replace it")
+    _write(comparison_figure(comparisons), path, overwrite)
+
+
+def save_runs_chart(
+    comparison: Comparison, name: str, path: str | Path, *, overwrite: bool = False
+) -> None:
+    """Write the per-run chart of one map (the paper's Fig. 10)."""
     pyplot = require_matplotlib()
-    figure = comparison_figure(comparisons)
-    figure.savefig(target, dpi=110)
-    pyplot.close(figure)
+    figure, (distance_axis, rotation_axis) = pyplot.subplots(1, 2, figsize=(12, 4))
+    _draw_runs(distance_axis, rotation_axis, comparison, name)
+    figure.tight_layout()
+    _write(figure, path, overwrite)
+
+
+def save_totals_chart(
+    comparisons: list[tuple[str, Comparison]], path: str | Path, *, overwrite: bool = False
+) -> None:
+    """Write the totals of every map side by side (the paper's Fig. 11)."""
+    pyplot = require_matplotlib()
+    figure, axes = pyplot.subplots(
+        1, len(comparisons), figsize=(5 * len(comparisons), 4), squeeze=False
+    )
+    for axis, (name, comparison) in zip(axes[0], comparisons, strict=True):
+        _draw_totals(axis, comparison, name)
+    figure.tight_layout()
+    _write(figure, path, overwrite)
