@@ -10,9 +10,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from PIL import Image, PngImagePlugin
+
 from caplan.environments import CELL_SIZES, DRAWINGS
 from caplan.io import PALETTE
-from PIL import Image, PngImagePlugin
 
 HERE = Path(__file__).resolve().parent
 CODES = {"free": 0, "wall": 1, "obstacle": 2, "start": 5, "goal": 6}

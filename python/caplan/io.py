@@ -531,13 +531,18 @@ def _open_image(source: str, max_cells: int) -> Image.Image:
         image = Image.open(source)
     except UnidentifiedImageError:
         raise InvalidMapError(f"{source}: not an image the reader knows") from None
-    _check_size(source, image.width, image.height, max_cells)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", Image.DecompressionBombWarning)
-        try:
+    try:
+        _check_size(source, image.width, image.height, max_cells)
+        with warnings.catch_warnings():
+            # The cell limit above is the guard against huge images.
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
             image.load()
-        except (OSError, SyntaxError) as error:
-            raise InvalidMapError(f"{source}: unreadable image ({error})") from None
+    except (OSError, SyntaxError) as error:
+        image.close()
+        raise InvalidMapError(f"{source}: unreadable image ({error})") from None
+    except BaseException:
+        image.close()
+        raise
     return image
 
 

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from caplan.cli import main
-from caplan.render import STATE_COLOURS
 from click.testing import CliRunner
 from PIL import Image
+
+from caplan.cli import main
+from caplan.render import STATE_COLOURS
 
 MAPS = Path(__file__).resolve().parents[2] / "maps"
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import math
 
-import caplan
 import numpy as np
 import pytest
+
+import caplan
 
 METRIC_FIELDS = (
     "distance", "cost", "length", "moves", "lateral", "diagonal", "rotations", "turning_deg"

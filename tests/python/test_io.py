@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from caplan.errors import CaplanError, InvalidMapError
 from caplan.io import Scenario, read_movingai_map, read_movingai_scen
 

@@ -14,9 +14,10 @@ import zlib
 from collections.abc import Sequence
 from pathlib import Path
 
-import caplan
 import numpy as np
 import pytest
+
+import caplan
 from caplan.io import Scenario, read_movingai_map, read_movingai_scen
 
 RELATIVE_TOLERANCE = 1e-6

@@ -6,12 +6,13 @@ import heapq
 import math
 from itertools import pairwise
 
-import caplan
 import hypothesis.extra.numpy as hnp
 import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
+
+import caplan
 
 TRAVERSABLE = (0, 5, 6)  # free, start, goal (SPEC §1)
 SHADED = 7

@@ -9,6 +9,8 @@ import time
 
 import numpy as np
 import pytest
+from PIL import Image
+
 from caplan import render
 from caplan.render import (
     DISTANCE_COLOURS,
@@ -18,7 +20,6 @@ from caplan.render import (
     ROUTE_COLOURS,
     STATE_COLOURS,
 )
-from PIL import Image
 
 START, GOAL = (1, 6), (10, 1)
 

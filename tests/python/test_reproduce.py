@@ -5,14 +5,15 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import caplan
 import numpy as np
 import pytest
+from click.testing import CliRunner
+from PIL import Image
+
+import caplan
 from caplan.cli import main
 from caplan.environments import DRAWINGS, environment
 from caplan.reproduce import PAPER_LONG_ROUTES, reproduce
-from click.testing import CliRunner
-from PIL import Image
 
 MAPS = Path(__file__).resolve().parents[2] / "maps"
 
