@@ -11,6 +11,7 @@ import pytest
 from click.testing import CliRunner
 from PIL import Image
 
+import caplan
 from caplan.cli import main
 from caplan.render import STATE_COLOURS
 
@@ -101,6 +102,19 @@ class TestPlan:
             assert picture.size[0] > 0
         with Image.open(animation) as gif:
             assert gif.n_frames > 5
+
+    def test_animation_has_one_frame_per_traced_step(self, runner, tmp_path):
+        animation = tmp_path / "run.gif"
+        path = MAPS / "cluster.png"
+        assert run(runner, "plan", path, "--animate", animation).exit_code == 0
+        data = caplan.load_map(path)
+        traced = caplan.trace(data.grid, data.start, data.goal, max_frames=300)
+        with Image.open(animation) as gif:
+            assert gif.n_frames == len(traced.labels)
+        assert traced.labels[0] == "map" and traced.labels[1] == "enlarge 1"
+        assert any(label.startswith("shade") for label in traced.labels)
+        assert any(label.startswith("diffuse") for label in traced.labels)
+        assert traced.labels[-1].startswith("route")
 
     def test_existing_output_is_not_overwritten(self, runner, tmp_path):
         overlay = tmp_path / "route.png"
