@@ -77,6 +77,26 @@ def as_point(name: str, value: Any) -> tuple[int, int]:
         raise TypeError(f"{name} must be an (x, y) pair of integers, not {value!r}") from None
 
 
+def _steps(inflate: int) -> int:
+    steps = operator.index(inflate)
+    if steps < 0:
+        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
+    return steps
+
+
+def _cell_size(cell_size: float | None) -> float:
+    size = 1.0 if cell_size is None else float(cell_size)
+    if not (size > 0 and np.isfinite(size)):
+        raise ValueError(f"cell_size must be a positive number of metres, not {cell_size!r}")
+    return size
+
+
+def _variant(variant: Any) -> str:
+    if not isinstance(variant, str):
+        raise TypeError(f"variant must be a string, not {variant!r}")
+    return variant
+
+
 def _cost(name: str, value: float | None) -> float | None:
     if value is None:
         return None
@@ -155,26 +175,17 @@ def plan(
     >>> p.metrics.distance, p.metrics.rotations
     (8.0, 3)
     """
-    cells = as_grid(grid)
-    if not isinstance(variant, str):
-        raise TypeError(f"variant must be a string, not {variant!r}")
-    steps = operator.index(inflate)
-    if steps < 0:
-        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
-    size = 1.0 if cell_size is None else float(cell_size)
-    if not (size > 0 and np.isfinite(size)):
-        raise ValueError(f"cell_size must be a positive number of metres, not {cell_size!r}")
     return _core.plan(
-        cells,
+        as_grid(grid),
         as_point("start", start),
         as_point("goal", goal),
-        variant,
-        inflate=steps,
+        _variant(variant),
+        inflate=_steps(inflate),
         kl=_cost("kl", kl),
         kd=_cost("kd", kd),
         corner_cutting=bool(corner_cutting),
         literal=bool(literal),
-        cell_size=size,
+        cell_size=_cell_size(cell_size),
         stop_at_start=bool(stop_at_start),
     )
 
@@ -206,20 +217,15 @@ def astar(
     >>> a.metrics.cost == caplan.plan(grid, (0, 0), (9, 5), "PATHP+D", inflate=0).metrics.cost
     True
     """
-    cells = as_grid(grid)
-    steps = operator.index(inflate)
-    if steps < 0:
-        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
-    size = 1.0 if cell_size is None else float(cell_size)
     return _core.astar(
-        cells,
+        as_grid(grid),
         as_point("start", start),
         as_point("goal", goal),
-        inflate=steps,
+        inflate=_steps(inflate),
         kl=_cost("kl", kl),
         kd=_cost("kd", kd),
         corner_cutting=bool(corner_cutting),
-        cell_size=size,
+        cell_size=_cell_size(cell_size),
     )
 
 
@@ -260,24 +266,17 @@ def trace(
     >>> t.labels[0], t.frames.shape[1:]
     ('map', (4, 6))
     """
-    cells = as_grid(grid)
-    if not isinstance(variant, str):
-        raise TypeError(f"variant must be a string, not {variant!r}")
-    steps = operator.index(inflate)
-    if steps < 0:
-        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
-    size = 1.0 if cell_size is None else float(cell_size)
     result, frames, labels = _core.trace(
-        cells,
+        as_grid(grid),
         as_point("start", start),
         as_point("goal", goal),
-        variant,
-        inflate=steps,
+        _variant(variant),
+        inflate=_steps(inflate),
         kl=_cost("kl", kl),
         kd=_cost("kd", kd),
         corner_cutting=bool(corner_cutting),
         literal=bool(literal),
-        cell_size=size,
+        cell_size=_cell_size(cell_size),
         max_frames=max(8, operator.index(max_frames)),
     )
     return Trace(result, frames, tuple(labels))
@@ -323,16 +322,12 @@ def goal_distance(
     array([[0. , 1. , 2. ],
            [1. , 1.5, 2.5]])
     """
-    cells = as_grid(grid)
-    steps = operator.index(inflate)
-    if steps < 0:
-        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
     return _core.goal_distance(
-        cells,
+        as_grid(grid),
         as_point("goal", goal),
         kl=_cost("kl", kl),
         kd=_cost("kd", kd),
-        inflate=steps,
+        inflate=_steps(inflate),
         corner_cutting=bool(corner_cutting),
         literal=bool(literal),
     )
