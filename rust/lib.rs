@@ -27,6 +27,7 @@ pub mod error;
 pub mod lattice;
 pub mod mapping;
 pub mod metrics;
+pub mod navigation;
 pub mod planner;
 pub mod route;
 pub mod rules;

@@ -18,11 +18,13 @@ class Metrics:
     @property
     def length(self) -> float: ...
     @property
+    @property
     def moves(self) -> int: ...
     @property
     def lateral(self) -> int: ...
     @property
     def diagonal(self) -> int: ...
+    @property
     @property
     def rotations(self) -> int: ...
     @property
@@ -126,3 +128,67 @@ def astar(
     corner_cutting: bool,
     cell_size: float,
 ) -> PlanResult: ...
+def navigation_defaults() -> dict[str, dict[str, float]]: ...
+def simulate(
+    grid: npt.NDArray[np.uint8],
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    variant: str,
+    *,
+    inflate: int,
+    kl: float | None,
+    kd: float | None,
+    corner_cutting: bool,
+    literal: bool,
+    cell_size: float,
+    robot: dict[str, float],
+    noise: dict[str, float],
+    controller: dict[str, float],
+    contact: str,
+    seeds: list[int],
+    max_time: float,
+    route: list[tuple[int, int]] | None,
+    heading: float | None,
+    slips: list[tuple[float, float, float, float]],
+) -> list[dict[str, object]]: ...
+def solid_boxes(grid: npt.NDArray[np.uint8]) -> npt.NDArray[np.int32]: ...
+
+class Navigator:
+    def __init__(
+        self,
+        grid: npt.NDArray[np.uint8],
+        start: tuple[int, int],
+        goal: tuple[int, int],
+        variant: str,
+        *,
+        inflate: int,
+        kl: float | None,
+        kd: float | None,
+        corner_cutting: bool,
+        literal: bool,
+        cell_size: float,
+        robot: dict[str, float],
+        controller: dict[str, float],
+        route: list[tuple[int, int]] | None,
+        heading: float | None,
+    ) -> None: ...
+    def encoders(self, left: float, right: float) -> None: ...
+    def next_action(self) -> str: ...
+    def fix(self, x: float, y: float, theta: float, time: float) -> None: ...
+    def locate(self, x: float, y: float, theta: float) -> None: ...
+    @property
+    def wheels(self) -> tuple[float, float]: ...
+    @property
+    def phase(self) -> int: ...
+    @property
+    def estimate(self) -> tuple[float, float, float]: ...
+    @property
+    def route(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def moves(self) -> int: ...
+    @property
+    def plans(self) -> int: ...
+    @property
+    def rotations(self) -> int: ...
+    @property
+    def finish(self) -> str | None: ...

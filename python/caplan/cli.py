@@ -669,5 +669,8 @@ def reproduce_command(out: Path, pairs: int, seed: int, overwrite: bool) -> None
     stderr.print(f"wrote {out / 'report.md'} and {len(result.figures)} pictures")
 
 
+# The navigation commands (simulate, export-webots) register themselves on `main`.
+import caplan.navigation_cli  # noqa: E402
+
 if __name__ == "__main__":  # pragma: no cover
     main()

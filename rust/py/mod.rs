@@ -2,6 +2,7 @@
 
 mod convert;
 mod errors;
+mod navigation;
 
 use crate::batch;
 use crate::diffusion::DiffusionOptions;
@@ -537,6 +538,7 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(variants, module)?)?;
     module.add_function(wrap_pyfunction!(variant_aliases, module)?)?;
     module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
+    navigation::register(module)?;
     module.add_class::<PyPlanResult>()?;
     module.add_class::<PyMetrics>()?;
     module.add("CaplanError", py.get_type::<errors::CaplanError>())?;

@@ -1,0 +1,474 @@
+"""The ``caplan simulate`` and ``caplan export-webots`` commands.
+
+They use the helpers of :mod:`caplan.cli` and add themselves to its ``caplan`` group
+when this module is imported (in whichever order the two modules are imported).
+Data goes to stdout, diagnostics to stderr; exit code 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+from rich.table import Table
+
+import caplan
+from caplan import _core, render, render_navigation
+from caplan.cli import (
+    BadInput,
+    _check_outputs,
+    _endpoints,
+    _guard,
+    _load,
+    main,
+    map_options,
+    planner_options,
+    stderr,
+    stdout,
+)
+from caplan.io import MapData
+from caplan.simulate import (
+    CONTACT_MODES,
+    DEFAULT_CELL_SIZE,
+    NOISE_MODELS,
+    ROBOTS,
+    Controller,
+    Noise,
+    Robot,
+    Simulation,
+    spread,
+)
+from caplan.simulate import simulate as run_simulation
+from caplan.webots import export_webots as write_webots
+
+
+def _duration(seconds: float | None) -> str:
+    """``1'18.6"`` for 78.6 seconds, as the paper writes times."""
+    if seconds is None:
+        return "—"
+    minutes, rest = divmod(float(seconds), 60)
+    return f"{int(minutes)}'{rest:04.1f}\""
+
+
+def _robot(
+    name: str,
+    wheel_radius: float | None,
+    axle: float | None,
+    encoder_steps: int | None,
+    max_wheel_speed: float | None,
+    diameter: float | None,
+) -> Robot:
+    overrides = {
+        "wheel_radius": wheel_radius,
+        "axle": axle,
+        "encoder_steps": encoder_steps,
+        "max_wheel_speed": max_wheel_speed,
+        "diameter": diameter,
+    }
+    changes = {key: value for key, value in overrides.items() if value is not None}
+    return dataclasses.replace(ROBOTS[name], **changes)
+
+
+def _controller(replan: int, robot: Robot) -> Controller:
+    """The default controller replanning every ``replan`` moves, its speeds capped at
+    the robot's top wheel speed."""
+    default = Controller()
+    return dataclasses.replace(
+        default,
+        replan_every=replan,
+        drive_speed=min(default.drive_speed, robot.max_wheel_speed),
+        turn_speed=min(default.turn_speed, robot.max_wheel_speed / 2),
+    )
+
+
+def _cell_size(data: MapData, cell: float | None) -> float:
+    if cell is not None:
+        if not cell > 0:
+            raise BadInput(f"--cell must be a positive number of metres, not {cell:g}")
+        return cell
+    return data.cell_size or DEFAULT_CELL_SIZE
+
+
+def robot_options(command: Any) -> Any:
+    """The options that choose the robot and override its constants."""
+    options = [
+        click.option(
+            "--robot",
+            "robot_name",
+            type=click.Choice(sorted(ROBOTS)),
+            default="epuck",
+            show_default=True,
+            help="Robot model: the e-puck (wheel radius 20.5 mm, axle 52 mm, 1000 encoder "
+            "steps per turn, top wheel speed 6.28 rad/s, body 71 mm).",
+        ),
+        click.option("--wheel-radius", type=float, help="Override the wheel radius, metres."),
+        click.option("--axle", type=float, help="Override the axle length, metres."),
+        click.option(
+            "--encoder-steps", type=click.IntRange(min=1), help="Override encoder steps per turn."
+        ),
+        click.option("--max-wheel-speed", type=float, help="Override the top wheel speed, rad/s."),
+        click.option("--diameter", type=float, help="Override the body diameter, metres."),
+        click.option(
+            "--cell",
+            type=float,
+            default=None,
+            help=f"Cell size in metres [default: the map's, else {DEFAULT_CELL_SIZE}].",
+        ),
+        click.option(
+            "--replan",
+            type=click.IntRange(min=0),
+            default=5,
+            show_default=True,
+            help="Locate the robot and replan every N moves (0: never).",
+        ),
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+def _summary_table(run: Simulation, title: str) -> Table:
+    s = run.summary
+    table = Table(title=title)
+    table.add_column("measure")
+    table.add_column("value", justify="right")
+    table.add_row("outcome", run.outcome)
+    table.add_row(
+        "travel time",
+        f"{_duration(s.travel_time)} ({s.travel_time:.2f} s: turning {s.turning_time:.2f} s, "
+        f"driving {s.driving_time:.2f} s)",
+    )
+    planned = run.planned
+    rotations = f"{s.rotations}"
+    if planned is not None:
+        rotations += f" (planned route: {planned['rotations']})"
+    table.add_row("rotations in place", rotations)
+    table.add_row("turned in place", f"{s.turning_deg:.0f}°")
+    table.add_row("distance driven", f"{s.distance:.3f} m (planned route {s.planned_length:.3f} m)")
+    table.add_row("moves / plans", f"{s.moves} / {s.plans}")
+    deviation = f"mean {s.deviation_mean * 1e3:.1f} mm, max {s.deviation_max * 1e3:.1f} mm"
+    table.add_row("deviation from route", deviation)
+    table.add_row("final position error", f"{s.final_error * 1e3:.2f} mm")
+    table.add_row(
+        "odometry drift",
+        f"final {s.drift_final * 1e3:.2f} mm / {s.heading_drift_final:.2f}°, "
+        f"max {s.drift_max * 1e3:.1f} mm / {s.heading_drift_max:.1f}°",
+    )
+    first = "" if s.first_contact is None else f", first at {s.first_contact:.2f} s"
+    table.add_row("contacts", f"{s.contacts}{first}")
+    return table
+
+
+def _runs_table(runs: list[Simulation], title: str) -> Table:
+    table = Table(title=title)
+    columns = ("seed", "outcome", "time s", "rot.", "driven m", "dev. mm", "final mm")
+    for column in (*columns, "contacts"):
+        table.add_column(column, justify="left" if column == "outcome" else "right")
+    for run in runs:
+        s = run.summary
+        table.add_row(
+            str(run.seed),
+            run.outcome,
+            f"{s.travel_time:.2f}",
+            str(s.rotations),
+            f"{s.distance:.3f}",
+            f"{s.deviation_mean * 1e3:.1f}/{s.deviation_max * 1e3:.0f}",
+            f"{s.final_error * 1e3:.2f}",
+            str(s.contacts),
+        )
+    table.caption = "rot.: rotations in place; dev.: mean/max distance from the planned route"
+    return table
+
+
+def _spread_table(summary: dict[str, Any], title: str) -> Table:
+    table = Table(title=title)
+    for column in ("measure", "mean", "std", "min", "max"):
+        table.add_column(column, justify="left" if column == "measure" else "right")
+    units = {
+        "travel_time": (1, "s"),
+        "turning_time": (1, "s"),
+        "driving_time": (1, "s"),
+        "rotations": (1, ""),
+        "distance": (1, "m"),
+        "deviation_mean": (1e3, "mm"),
+        "deviation_max": (1e3, "mm"),
+        "final_error": (1e3, "mm"),
+        "drift_final": (1e3, "mm"),
+        "drift_max": (1e3, "mm"),
+        "contacts": (1, ""),
+        "first_contact": (1, "s"),
+    }
+    for name, (factor, unit) in units.items():
+        values = summary[name]
+        if values is None:
+            table.add_row(name.replace("_", " "), "—", "—", "—", "—")
+            continue
+        keys = ("mean", "std", "min", "max")
+        cells = [f"{values[key] * factor:.3g} {unit}".strip() for key in keys]
+        table.add_row(name.replace("_", " "), *cells)
+    table.caption = (
+        f"{summary['reached']} of {summary['runs']} runs reached the goal; "
+        f"{summary['with_contact']} had a contact"
+    )
+    return table
+
+
+@click.command(name="simulate")
+@click.argument("map_file", metavar="MAP")
+@click.option("--start", help="Start cell X,Y (default: the map's start).")
+@click.option("--goal", help="Goal cell X,Y (default: the map's goal).")
+@click.option(
+    "--variant",
+    default="PATHP+D+S",
+    show_default=True,
+    help=f"One of {', '.join(caplan.VARIANTS)} (or an alias: pathp, d, ds).",
+)
+@planner_options
+@robot_options
+@click.option(
+    "--noise",
+    type=click.Choice(NOISE_MODELS, case_sensitive=False),
+    default="medium",
+    show_default=True,
+    help="Error model: wheel slip growing with distance, wheel-radius and axle errors, "
+    "camera error; 'none' is the ideal robot, 'low' half of 'medium', 'high' twice.",
+)
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed.")
+@click.option(
+    "--runs",
+    type=click.IntRange(min=1, max=10000),
+    default=1,
+    show_default=True,
+    help="Runs with seeds SEED, SEED+1, …; reports each run and the spread.",
+)
+@click.option(
+    "--contact",
+    type=click.Choice(CONTACT_MODES),
+    default="slide",
+    show_default=True,
+    help="What a move into a wall does: slide along it, or stop against it.",
+)
+@click.option(
+    "--max-time",
+    type=click.FloatRange(min=0, min_open=True),
+    default=1800.0,
+    show_default=True,
+    help="Simulated seconds after which a run gives up.",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object instead of tables.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(path_type=Path),
+    help="Write a PNG of the planned route and the driven trajectories.",
+)
+@click.option(
+    "--animate", type=click.Path(path_type=Path), help="Write an animated GIF of the first run."
+)
+@click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
+@map_options
+@_guard
+def simulate(
+    map_file: str,
+    start: str | None,
+    goal: str | None,
+    variant: str,
+    inflate: int,
+    kl: float | None,
+    kd: float | None,
+    no_corner_cutting: bool,
+    literal: bool,
+    robot_name: str,
+    wheel_radius: float | None,
+    axle: float | None,
+    encoder_steps: int | None,
+    max_wheel_speed: float | None,
+    diameter: float | None,
+    cell: float | None,
+    replan: int,
+    noise: str,
+    seed: int,
+    runs: int,
+    contact: str,
+    max_time: float,
+    as_json: bool,
+    output: Path | None,
+    animate: Path | None,
+    overwrite: bool,
+    walls: str,
+    unknown: str,
+    max_cells: int,
+) -> None:
+    """Drive a simulated robot (an e-puck by default) along the route planned on MAP.
+
+    The robot rotates in place to the heading of the next cell, then drives to its
+    centre, measuring with its wheel encoders only; every --replan moves it is located
+    on the grid and the route is planned again from its actual cell. Its disc collides
+    with the map's real walls and obstacles. Reports travel time, rotations, distance,
+    deviation from the route, final error, odometry drift and contacts. Exit code 0
+    when every run reached the goal, 1 otherwise, 2 for bad input.
+    """
+    _check_outputs([output, animate], overwrite)
+    variant_name = _core.canonical_variant(variant)
+    data = _load(map_file, walls, unknown, max_cells)
+    start_point, goal_point = _endpoints(data, start, goal)
+    size = _cell_size(data, cell)
+    robot = _robot(robot_name, wheel_radius, axle, encoder_steps, max_wheel_speed, diameter)
+    controller = _controller(replan, robot)
+    model = Noise.preset(noise)
+    planning = {
+        "inflate": inflate,
+        "kl": kl,
+        "kd": kd,
+        "corner_cutting": not no_corner_cutting,
+        "literal": literal,
+    }
+    simulations = run_simulation(
+        data.grid,
+        start_point,
+        goal_point,
+        variant_name,
+        cell_size=size,
+        robot=robot,
+        noise=model,
+        controller=controller,
+        seed=seed,
+        runs=runs,
+        contact=contact,
+        max_time=max_time,
+        **planning,
+    )
+    first = simulations[0]
+    if output is not None or animate is not None:
+        lattice = caplan.plan(data.grid, start_point, goal_point, variant_name, **planning).lattice
+        if output is not None:
+            picture = render_navigation.render_trajectory(lattice, simulations)
+            render.save_png(picture, output, overwrite=overwrite)
+        if animate is not None:
+            frames = render_navigation.render_animation(lattice, first)
+            render.save_gif(frames, animate, duration_ms=100, overwrite=overwrite)
+    summary = spread(simulations)
+    if as_json:
+        report = {
+            "map": {
+                "source": str(data.source),
+                "width": int(data.grid.shape[1]),
+                "height": int(data.grid.shape[0]),
+                "cell_size": size,
+            },
+            "variant": variant_name,
+            "start": list(start_point),
+            "goal": list(goal_point),
+            "robot": dataclasses.asdict(robot),
+            "noise": {"model": noise.lower(), **dataclasses.asdict(model)},
+            "controller": dataclasses.asdict(controller),
+            "contact": contact,
+            "runs": [run.to_dict() for run in simulations],
+            "spread": summary,
+        }
+        click.echo(json.dumps(report))
+    else:
+        where = f"{Path(map_file).name}  {variant_name}  {start_point} -> {goal_point}"
+        title = f"{where}  noise {noise.lower()}, replan every {replan}"
+        if runs == 1:
+            stdout.print(_summary_table(first, f"{title}, seed {seed}"))
+        else:
+            stdout.print(_runs_table(simulations, title))
+            stdout.print(_spread_table(summary, f"spread over {runs} runs"))
+    for path, what in ((output, "trajectory"), (animate, "animation")):
+        if path is not None:
+            stderr.print(f"wrote {what} {path}")
+    sys.exit(0 if all(run.reached for run in simulations) else 1)
+
+
+@click.command(name="export-webots")
+@click.argument("map_file", metavar="MAP")
+@click.option("--start", help="Start cell X,Y (default: the map's start).")
+@click.option("--goal", help="Goal cell X,Y (default: the map's goal).")
+@click.option(
+    "--variant",
+    default="PATHP+D+S",
+    show_default=True,
+    help=f"One of {', '.join(caplan.VARIANTS)} (or an alias: pathp, d, ds).",
+)
+@planner_options
+@robot_options
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(file_okay=False, path_type=Path),
+    required=True,
+    help="Project directory to write (worlds/, controllers/, README.md).",
+)
+@click.option("--overwrite", is_flag=True, help="Replace files that exist.")
+@map_options
+@_guard
+def export_webots(
+    map_file: str,
+    start: str | None,
+    goal: str | None,
+    variant: str,
+    inflate: int,
+    kl: float | None,
+    kd: float | None,
+    no_corner_cutting: bool,
+    literal: bool,
+    robot_name: str,
+    wheel_radius: float | None,
+    axle: float | None,
+    encoder_steps: int | None,
+    max_wheel_speed: float | None,
+    diameter: float | None,
+    cell: float | None,
+    replan: int,
+    output: Path,
+    overwrite: bool,
+    walls: str,
+    unknown: str,
+    max_cells: int,
+) -> None:
+    """Write a Webots world of MAP with an e-puck at the start, and its controller.
+
+    The world has the map's size, its walls and obstacles as static boxes and an e-puck
+    (a Supervisor) at the start. The controller plans with caplan (which must be
+    installed in Webots' Python) and drives as `caplan simulate` does, replanning every
+    --replan moves. The files have been checked against a stand-in of Webots'
+    controller module, not in Webots itself.
+    """
+    variant_name = _core.canonical_variant(variant)
+    data = _load(map_file, walls, unknown, max_cells)
+    start_point, goal_point = _endpoints(data, start, goal)
+    size = _cell_size(data, cell)
+    robot = _robot(robot_name, wheel_radius, axle, encoder_steps, max_wheel_speed, diameter)
+    controller = _controller(replan, robot)
+    try:
+        paths = write_webots(
+            data.grid,
+            start_point,
+            goal_point,
+            output,
+            variant=variant_name,
+            cell_size=size,
+            robot=robot,
+            controller=controller,
+            inflate=inflate,
+            kl=kl,
+            kd=kd,
+            corner_cutting=not no_corner_cutting,
+            literal=literal,
+            name=Path(map_file).stem or "caplan",
+            source=Path(map_file).name,
+            overwrite=overwrite,
+        )
+    except FileExistsError as error:
+        raise BadInput(f"{str(error).split(';')[0]}; pass --overwrite to replace it") from None
+    for path in (paths.world, paths.controller, paths.config, paths.readme):
+        stderr.print(f"wrote {path}")
+
+
+for _command in (simulate, export_webots):
+    main.add_command(_command)

@@ -1,0 +1,309 @@
+"""Pictures of simulated runs: the planned route and the driven trajectory over the map.
+
+Built on :mod:`caplan.render`: the map and the planned route are drawn by
+:func:`caplan.render.render_overlay` (the paper's colours), the trajectories on top of
+it. Poses are in metres in the map frame (x along the columns, y along the rows, origin
+at the map's top-left corner), so a pose ``(x, y)`` falls on pixel
+``(x / cell_size * pixels_per_cell, y / cell_size * pixels_per_cell)``.
+
+Every function returns new RGB :class:`PIL.Image.Image` objects and never prints;
+write them with :func:`caplan.render.save_png` and :func:`caplan.render.save_gif`.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont, features
+
+from caplan import render
+from caplan.simulate import Simulation
+
+RGB = tuple[int, int, int]
+
+#: Colours of what a run draws over the map.
+TRAJECTORY_COLOURS: Mapping[str, RGB] = {
+    "driven": (255, 140, 0),  # the true path of the robot's centre: orange
+    "other runs": (255, 200, 150),  # the true paths of further runs: light orange
+    "odometry": (0, 170, 170),  # what the odometry believed: teal
+    "replanned": (150, 60, 210),  # routes planned after the first: purple
+    "fix": (150, 60, 210),  # camera fixes: purple dots
+    "contact": (220, 20, 20),  # contacts with walls and obstacles: red rings
+    "robot": (255, 140, 0),  # the robot's body (a ring) at the end or the frame's time
+}
+
+_PAD = 6
+_TEXT: RGB = (0, 0, 0)
+_OUTLINE: RGB = (40, 40, 40)
+
+
+@functools.lru_cache(maxsize=1)
+def _font() -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    if features.check_module("freetype2"):
+        return ImageFont.load_default(size=12)
+    return ImageFont.load_default()
+
+
+def _runs(simulations: Simulation | Sequence[Simulation]) -> list[Simulation]:
+    runs = [simulations] if isinstance(simulations, Simulation) else list(simulations)
+    if not runs:
+        raise ValueError("nothing to draw: no simulation given")
+    if not all(isinstance(run, Simulation) for run in runs):
+        raise TypeError("simulations must be Simulation objects")
+    return runs
+
+
+def _base(lattice: Any, run: Simulation, scale: int | None) -> tuple[Image.Image, float]:
+    """The map with the run's first route, and the pixels per metre."""
+    codes = np.asarray(lattice)
+    routes = {run.variant: run.route} if run.route is not None else {}
+    image = render.render_overlay(codes, routes, scale=scale, labels=False)
+    pixels_per_cell = image.width / codes.shape[1]
+    return image, pixels_per_cell / run.cell_size
+
+
+def _pixels(points: np.ndarray, per_metre: float) -> list[tuple[float, float]]:
+    return [tuple(point) for point in (np.asarray(points)[:, :2] * per_metre).tolist()]
+
+
+def _draw_run(
+    draw: ImageDraw.ImageDraw,
+    run: Simulation,
+    per_metre: float,
+    *,
+    upto: int | None = None,
+    width: int = 2,
+    details: bool = True,
+    colour: RGB = TRAJECTORY_COLOURS["driven"],
+) -> None:
+    """The run's trajectory (up to sample ``upto``), and with ``details`` its odometry,
+    later routes, fixes and contacts."""
+    end = len(run.times) if upto is None else upto + 1
+    now = run.times[end - 1]
+    if details:
+        for plan in run.plans[1:]:
+            if plan.time > now:
+                break
+            cells = (plan.route.astype(float) + 0.5) * run.cell_size
+            if len(cells) > 1:
+                draw.line(_pixels(cells, per_metre), fill=TRAJECTORY_COLOURS["replanned"], width=1)
+        if end > 1:
+            draw.line(
+                _pixels(run.odometry[:end], per_metre), fill=TRAJECTORY_COLOURS["odometry"], width=1
+            )
+    if end > 1:
+        draw.line(_pixels(run.poses[:end], per_metre), fill=colour, width=width, joint="curve")
+    if not details:
+        return
+    dot = max(2.0, per_metre * run.cell_size / 6)
+    for fix in run.fixes:
+        if fix.time > now:
+            break
+        x, y = fix.pose[0] * per_metre, fix.pose[1] * per_metre
+        draw.ellipse((x - dot, y - dot, x + dot, y + dot), fill=TRAJECTORY_COLOURS["fix"])
+    ring = max(4.0, per_metre * run.robot.diameter / 2)
+    for contact in run.contacts:
+        if contact.time > now:
+            break
+        x, y = contact.position[0] * per_metre, contact.position[1] * per_metre
+        draw.ellipse(
+            (x - ring, y - ring, x + ring, y + ring), outline=TRAJECTORY_COLOURS["contact"], width=2
+        )
+
+
+def _draw_robot(draw: ImageDraw.ImageDraw, run: Simulation, index: int, per_metre: float) -> None:
+    x, y, theta = run.poses[index].tolist()
+    radius = max(3.0, run.robot.diameter / 2 * per_metre)
+    centre = (x * per_metre, y * per_metre)
+    draw.ellipse(
+        (centre[0] - radius, centre[1] - radius, centre[0] + radius, centre[1] + radius),
+        outline=TRAJECTORY_COLOURS["robot"],
+        width=2,
+    )
+    tip = (centre[0] + radius * np.cos(theta), centre[1] + radius * np.sin(theta))
+    draw.line((centre, tip), fill=TRAJECTORY_COLOURS["robot"], width=2)
+
+
+def _caption(run: Simulation, count: int) -> str:
+    s = run.summary
+    minutes, seconds = divmod(s.travel_time, 60)
+    text = (
+        f"{run.variant}: {run.outcome} in {int(minutes)}'{seconds:04.1f}\", "
+        f"{s.rotations} rotations, {s.distance:.2f} m driven, {s.contacts} contacts"
+    )
+    if count > 1:
+        text += f" (seed {run.seed}; {count} runs drawn)"
+    return text
+
+
+def _with_margin(
+    image: Image.Image, lines: Sequence[str], entries: Sequence[tuple[str, RGB]]
+) -> Image.Image:
+    font = _font()
+    line_height = int(font.getbbox("Agy+")[3]) + 2
+    swatch = line_height - 2
+    widths = [swatch + 4 + int(font.getbbox(name)[2]) for name, _ in entries]
+    width = max(
+        image.width,
+        *(int(font.getbbox(line)[2]) + 2 * _PAD for line in lines),
+        sum(widths) + _PAD * (2 * len(widths) + 1),
+    )
+    rows = len(lines) + (1 if entries else 0)
+    canvas = Image.new("RGB", (width, image.height + _PAD + rows * (line_height + _PAD)), "white")
+    canvas.paste(image, (0, 0))
+    draw = ImageDraw.Draw(canvas)
+    top = image.height + _PAD
+    for line in lines:
+        draw.text((_PAD, top), line, fill=_TEXT, font=font)
+        top += line_height + _PAD
+    left = _PAD
+    for (name, colour), entry_width in zip(entries, widths, strict=True):
+        draw.rectangle((left, top, left + swatch, top + swatch), fill=colour, outline=_OUTLINE)
+        draw.text((left + swatch + 4, top), name, fill=_TEXT, font=font)
+        left += entry_width + 2 * _PAD
+    return canvas
+
+
+def _legend(run: Simulation) -> list[tuple[str, RGB]]:
+    route_colour = render.ROUTE_COLOURS.get(run.variant, render.FALLBACK_ROUTE_COLOURS[0])
+    entries = [
+        (f"planned ({run.variant})", route_colour),
+        ("driven", TRAJECTORY_COLOURS["driven"]),
+        ("odometry", TRAJECTORY_COLOURS["odometry"]),
+    ]
+    if len(run.plans) > 1:
+        entries.append(("replans / camera fixes", TRAJECTORY_COLOURS["replanned"]))
+    if run.contacts:
+        entries.append(("contacts", TRAJECTORY_COLOURS["contact"]))
+    entries += [("start", render.STATE_COLOURS[5]), ("goal", render.STATE_COLOURS[6])]
+    return entries
+
+
+def render_trajectory(
+    lattice: Any,
+    simulations: Simulation | Sequence[Simulation],
+    *,
+    scale: int | None = None,
+    labels: bool = True,
+) -> Image.Image:
+    """Draw the planned route and the driven trajectory of one or more runs over the map.
+
+    The first run's first route is drawn in its variant's colour
+    (:data:`caplan.render.ROUTE_COLOURS`); over it the first run's later routes (thin,
+    purple), its odometry's belief (thin, teal), its camera fixes (purple dots), its
+    contacts (red rings) and its robot at the end (an orange ring of the body's size,
+    with its heading); the true path of the first run is drawn in orange, those of the
+    others thinner in light orange.
+
+    Parameters
+    ----------
+    lattice
+        2-D integer array ``[y, x]`` of cell codes: the map grid, or better the plan's
+        lattice (``caplan.plan(...).lattice``) to show the enlarged and shaded cells.
+    simulations
+        A :class:`~caplan.simulate.Simulation` or a sequence of them on that map.
+    scale
+        Pixels per cell; ``None`` picks one as :func:`caplan.render.cell_scale` does.
+    labels
+        Add a caption (outcome, time, rotations, contacts) and a legend below the map.
+
+    Returns
+    -------
+    PIL.Image.Image
+        An RGB image; the map fills its top-left corner.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from caplan.simulate import simulate
+    >>> grid = np.zeros((6, 10), np.uint8)
+    >>> run = simulate(grid, (1, 2), (8, 2), noise="none")
+    >>> image = render_trajectory(grid, run, scale=10, labels=False)
+    >>> orange = (np.asarray(image) == (255, 140, 0)).all(axis=-1)
+    >>> image.size, bool(orange[24, 20:60].all())  # the driven path along row 2
+    ((100, 60), True)
+    """
+    runs = _runs(simulations)
+    first = runs[0]
+    image, per_metre = _base(lattice, first, scale)
+    draw = ImageDraw.Draw(image)
+    for run in runs[1:]:
+        _draw_run(
+            draw, run, per_metre, width=1, details=False, colour=TRAJECTORY_COLOURS["other runs"]
+        )
+    _draw_run(draw, first, per_metre, width=2)
+    _draw_robot(draw, first, len(first.times) - 1, per_metre)
+    if not labels:
+        return image
+    legend = _legend(first)
+    if len(runs) > 1:
+        legend.insert(2, (f"{len(runs) - 1} other runs", TRAJECTORY_COLOURS["other runs"]))
+    return _with_margin(image, [_caption(first, len(runs))], legend)
+
+
+def render_animation(
+    lattice: Any,
+    simulation: Simulation,
+    *,
+    frames: int = 120,
+    scale: int | None = None,
+) -> list[Image.Image]:
+    """Draw a run as frames for a GIF: the trajectory so far and the robot at evenly
+    spaced times, the last frame at the end of the run.
+
+    Parameters
+    ----------
+    lattice
+        As for :func:`render_trajectory`.
+    simulation
+        The run.
+    frames
+        How many frames (at least 2; fewer when the run has fewer control steps).
+    scale
+        Pixels per cell; ``None`` picks one.
+
+    Returns
+    -------
+    list of PIL.Image.Image
+        Frames of one size, each with the simulated time written below the map.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from caplan.simulate import simulate
+    >>> grid = np.zeros((6, 10), np.uint8)
+    >>> run = simulate(grid, (1, 1), (8, 4), noise="none")
+    >>> images = render_animation(grid, run, frames=5, scale=8)
+    >>> len(images), len({image.size for image in images})
+    (5, 1)
+    """
+    run = _runs(simulation)[0]
+    if len(_runs(simulation)) != 1:
+        raise ValueError("render_animation draws one run")
+    count = max(2, min(int(frames), len(run.times)))
+    indices = np.unique(np.linspace(0, len(run.times) - 1, count).round().astype(int))
+    base, per_metre = _base(lattice, run, scale)
+    legend = _legend(run)
+    images = []
+    for index in indices.tolist():
+        image = base.copy()
+        draw = ImageDraw.Draw(image)
+        _draw_run(draw, run, per_metre, upto=index)
+        _draw_robot(draw, run, index, per_metre)
+        minutes, seconds = divmod(float(run.times[index]), 60)
+        text = f"{run.variant}  t = {int(minutes)}'{seconds:04.1f}\""
+        images.append(_with_margin(image, [text], legend))
+    # Captions of different widths could widen a frame: give all the largest size.
+    size = (max(i.width for i in images), max(i.height for i in images))
+    return [_padded(image, size) for image in images]
+
+
+def _padded(image: Image.Image, size: tuple[int, int]) -> Image.Image:
+    if image.size == size:
+        return image
+    canvas = Image.new("RGB", size, "white")
+    canvas.paste(image, (0, 0))
+    return canvas

@@ -1,0 +1,435 @@
+//! The robot's side of navigation: odometry, the route, the controller and the
+//! replanning, with no knowledge of the world.
+//!
+//! A [`Navigator`] is what runs on the robot. Each control period its owner feeds it
+//! the encoder readings ([`Navigator::encoders`]) and asks for the next action
+//! ([`Navigator::next_action`]): wheel speeds for one period, a camera fix, or the end.
+//! When a fix is asked for (every N moves, and at the route's end when replanning), the
+//! owner locates the robot and hands the measured pose to [`Navigator::fix`], which
+//! makes it the odometry's estimate and plans again from the robot's cell with the
+//! variant.
+//!
+//! The simulation ([`super::simulate`]) owns one, and so does the Webots controller that
+//! `caplan export-webots` writes: both drive with exactly this logic.
+
+use super::controller::{Command, Driver, Step};
+use super::robot::{arc_step, Pose};
+use super::{centre, Options, PlanRecord};
+use crate::error::Error;
+use crate::lattice::Point;
+use crate::metrics::Metrics;
+use crate::planner::{map_lattice, plan, PlanOptions};
+
+/// Arrivals allowed within one control period before the navigator declares itself
+/// stuck (a route whose every next cell is already reached cannot be driven).
+const ARRIVALS_PER_PERIOD: usize = 64;
+
+/// What the navigator wants for the next control period.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// Set these wheel speeds for one period.
+    Wheels(Command),
+    /// Locate the robot and call [`Navigator::fix`].
+    Fix,
+    /// Navigation is over.
+    Done(Finish),
+}
+
+/// Why navigation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Finish {
+    /// The route was driven to its end, as the odometry believes (no camera check:
+    /// replanning is off, or the camera placed the robot on a solid cell).
+    RouteEnd,
+    /// At the route's end the camera placed the robot in the goal cell.
+    AtGoal,
+    /// A plan found no route.
+    NoRoute,
+    /// The controller arrived at target after target without moving.
+    Stuck,
+}
+
+impl Finish {
+    /// `route end`, `at goal`, `no route` or `stuck`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Finish::RouteEnd => "route end",
+            Finish::AtGoal => "at goal",
+            Finish::NoRoute => "no route",
+            Finish::Stuck => "stuck",
+        }
+    }
+}
+
+/// Odometry from absolute encoder readings (radians), with the nominal constants.
+#[derive(Clone, Debug)]
+struct Odometry {
+    previous: Option<[f64; 2]>,
+    estimate: Pose,
+}
+
+/// The robot's navigation state.
+#[derive(Clone, Debug)]
+pub struct Navigator {
+    width: usize,
+    height: usize,
+    cells: Vec<u8>,
+    goal: Point,
+    options: Options,
+    odometry: Odometry,
+    driver: Driver,
+    targets: Vec<(f64, f64)>,
+    next_target: usize,
+    polyline: Vec<(f64, f64)>,
+    route: Vec<Point>,
+    moves: usize,
+    moves_since_plan: usize,
+    replanning: bool,
+    awaiting_fix: bool,
+    fix_at_end: bool,
+    approached: bool,
+    done: Option<Finish>,
+    plans: Vec<PlanRecord>,
+    planned: Option<Metrics>,
+}
+
+impl Navigator {
+    /// Plans the route from `start` to `goal` on a map of `width` × `height` row-major
+    /// cells (0 free, 1 wall, 2 obstacle), or takes `options.route`, and stands at the
+    /// start cell's centre facing `options.heading` (default: the route's first move).
+    /// Of `options` it uses the variant, the planner's options (the cell size too), the
+    /// robot, the controller, the route and the heading.
+    ///
+    /// # Errors
+    /// Those of [`crate::planner::plan`], and [`Error::InvalidParameter`] for a given
+    /// route that does not run from the start to the goal inside the map, or a bad
+    /// robot, controller, cell size or heading. No route is not an error: the
+    /// navigator is then done ([`Finish::NoRoute`]).
+    pub fn new(
+        width: usize,
+        height: usize,
+        cells: &[u8],
+        start: Point,
+        goal: Point,
+        options: &Options,
+    ) -> Result<Navigator, Error> {
+        map_lattice(width, height, cells, start, goal)?;
+        options.robot.validate()?;
+        options.controller.validate(&options.robot)?;
+        let size = options.plan.cell_size;
+        if !(size.is_finite() && size > 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "cell size must be a positive finite number of metres, not {size}"
+            )));
+        }
+        if let Some(heading) = options.heading {
+            if !heading.is_finite() {
+                return Err(Error::InvalidParameter(format!(
+                    "the heading must be finite, not {heading}"
+                )));
+            }
+        }
+        if let Some(route) = &options.route {
+            if route.first() != Some(&start) || route.last() != Some(&goal) {
+                return Err(Error::InvalidParameter(format!(
+                    "a given route must begin at the start {start:?} and end at the goal {goal:?}"
+                )));
+            }
+            if let Some(cell) = route.iter().find(|c| c.0 >= width || c.1 >= height) {
+                return Err(Error::InvalidParameter(format!(
+                    "the route's cell {cell:?} is outside the {width} x {height} map"
+                )));
+            }
+        }
+        let (x, y) = centre(start, size);
+        let mut navigator = Navigator {
+            width,
+            height,
+            cells: cells.to_vec(),
+            goal,
+            options: options.clone(),
+            odometry: Odometry {
+                previous: None,
+                estimate: Pose { x, y, theta: 0.0 },
+            },
+            driver: Driver::new(options.controller, options.robot),
+            targets: Vec::new(),
+            next_target: 0,
+            polyline: vec![(x, y)],
+            route: vec![start],
+            moves: 0,
+            moves_since_plan: 0,
+            replanning: options.route.is_none() && options.controller.replan_every > 0,
+            awaiting_fix: false,
+            fix_at_end: false,
+            approached: false,
+            done: None,
+            plans: Vec::new(),
+            planned: None,
+        };
+        match &options.route {
+            Some(route) => {
+                navigator.follow(route.clone());
+                navigator.plans.push(PlanRecord {
+                    time: 0.0,
+                    moves: 0,
+                    cell: start,
+                    route: route.clone(),
+                    shading_dropped: false,
+                });
+            }
+            None => {
+                if !navigator.replan(start, 0.0)? {
+                    navigator.done = Some(Finish::NoRoute);
+                }
+            }
+        }
+        let first = navigator.polyline.get(1).copied();
+        navigator.odometry.estimate.theta = options.heading.unwrap_or(match first {
+            Some((next_x, next_y)) => (next_y - y).atan2(next_x - x),
+            None => 0.0,
+        });
+        Ok(navigator)
+    }
+
+    /// The odometry's estimated pose.
+    pub fn estimate(&self) -> Pose {
+        self.odometry.estimate
+    }
+
+    /// Replaces the estimated pose without replanning (an initial fix).
+    pub fn locate(&mut self, pose: Pose) {
+        self.odometry.estimate = pose;
+    }
+
+    /// The encoders' absolute readings (left, right), radians: the odometry integrates
+    /// the change since the previous readings (the first call only sets them).
+    pub fn encoders(&mut self, readings: [f64; 2]) {
+        if let Some(previous) = self.odometry.previous {
+            let radius = self.options.robot.wheel_radius;
+            self.odometry.estimate = arc_step(
+                self.odometry.estimate,
+                (readings[0] - previous[0]) * radius,
+                (readings[1] - previous[1]) * radius,
+                self.options.robot.axle,
+            );
+        }
+        self.odometry.previous = Some(readings);
+    }
+
+    /// The action for the next control period.
+    pub fn next_action(&mut self) -> Action {
+        if let Some(finish) = self.done {
+            return Action::Done(finish);
+        }
+        if self.awaiting_fix {
+            return Action::Fix;
+        }
+        for _ in 0..ARRIVALS_PER_PERIOD {
+            let target = self.targets[self.next_target];
+            if let Step::Wheels(command) = self.driver.step(&self.odometry.estimate, target) {
+                return Action::Wheels(command);
+            }
+            self.moves += 1;
+            self.moves_since_plan += 1;
+            self.next_target += 1;
+            self.driver.start_move();
+            let finished = self.next_target == self.targets.len();
+            if finished && !self.replanning {
+                self.done = Some(Finish::RouteEnd);
+                return Action::Done(Finish::RouteEnd);
+            }
+            let due = self.moves_since_plan >= self.options.controller.replan_every;
+            if finished || (self.replanning && due) {
+                self.awaiting_fix = true;
+                self.fix_at_end = finished;
+                return Action::Fix;
+            }
+        }
+        self.done = Some(Finish::Stuck);
+        Action::Done(Finish::Stuck)
+    }
+
+    /// The camera's measured pose at `time` seconds: it becomes the estimate, and the
+    /// route is planned again from its cell. At the route's end, navigation is over if
+    /// that cell is the goal; if the robot stands more than the controller's lateral
+    /// tolerance off the goal's centre, it first drives there (once) and is located
+    /// again.
+    ///
+    /// # Errors
+    /// Those of [`crate::planner::plan`] (none for a map that planned once).
+    pub fn fix(&mut self, measured: Pose, time: f64) -> Result<(), Error> {
+        self.odometry.estimate = measured;
+        self.awaiting_fix = false;
+        let at_end = std::mem::take(&mut self.fix_at_end);
+        let Some(cell) = self.free_cell(measured) else {
+            // On a solid cell or off the map: keep the route if one is left.
+            if at_end || self.next_target >= self.targets.len() {
+                self.done = Some(Finish::RouteEnd);
+            }
+            return Ok(());
+        };
+        if at_end && cell == self.goal {
+            let (x, y) = centre(self.goal, self.options.plan.cell_size);
+            let off = (measured.x - x).hypot(measured.y - y);
+            if off > self.options.controller.lateral_tolerance && !self.approached {
+                // In the goal cell but off its centre: one more move, to the centre.
+                self.approached = true;
+                self.follow(vec![self.goal]);
+            } else {
+                self.done = Some(Finish::AtGoal);
+            }
+            return Ok(());
+        }
+        if !self.replan(cell, time)? {
+            self.done = Some(Finish::NoRoute);
+        }
+        Ok(())
+    }
+
+    /// The cell of a measured pose if it lies in the map on a free cell.
+    fn free_cell(&self, pose: Pose) -> Option<Point> {
+        let size = self.options.plan.cell_size;
+        let (x, y) = ((pose.x / size).floor(), (pose.y / size).floor());
+        if !(x >= 0.0 && y >= 0.0 && x < self.width as f64 && y < self.height as f64) {
+            return None;
+        }
+        let cell = (x as usize, y as usize);
+        matches!(self.cells[cell.1 * self.width + cell.0], 0).then_some(cell)
+    }
+
+    /// Plans from `cell` and follows the route; `false` without a route.
+    fn replan(&mut self, cell: Point, time: f64) -> Result<bool, Error> {
+        let options = PlanOptions {
+            stop_at_start: !self.options.plan.literal,
+            ..self.options.plan
+        };
+        let result = plan(
+            self.width,
+            self.height,
+            &self.cells,
+            cell,
+            self.goal,
+            self.options.variant,
+            &options,
+        )?;
+        let Some(route) = result.route else {
+            return Ok(false);
+        };
+        if self.plans.is_empty() {
+            self.planned = result.metrics;
+        }
+        self.plans.push(PlanRecord {
+            time,
+            moves: self.moves,
+            cell,
+            route: route.cells.clone(),
+            shading_dropped: result.shading_dropped,
+        });
+        self.follow(route.cells);
+        Ok(true)
+    }
+
+    /// Makes `route` the active route: its cells after the first are the targets (the
+    /// one cell itself for a one-cell route).
+    fn follow(&mut self, route: Vec<Point>) {
+        let size = self.options.plan.cell_size;
+        self.polyline = route.iter().map(|&cell| centre(cell, size)).collect();
+        self.targets = if route.len() > 1 {
+            self.polyline[1..].to_vec()
+        } else {
+            self.polyline.clone()
+        };
+        self.route = route;
+        self.next_target = 0;
+        self.moves_since_plan = 0;
+        self.driver.start_move();
+    }
+
+    /// Centres of the active route's cells, metres.
+    pub fn polyline(&self) -> &[(f64, f64)] {
+        &self.polyline
+    }
+
+    /// The active route's cells.
+    pub fn route(&self) -> &[Point] {
+        &self.route
+    }
+
+    /// The target of the current move, metres (`None` once done).
+    pub fn target(&self) -> Option<(f64, f64)> {
+        if self.done.is_some() {
+            return None;
+        }
+        self.targets.get(self.next_target).copied()
+    }
+
+    /// Moves completed.
+    pub fn moves(&self) -> usize {
+        self.moves
+    }
+
+    /// Rotations in place begun.
+    pub fn rotations(&self) -> usize {
+        self.driver.rotations
+    }
+
+    /// Every plan so far, the first one first.
+    pub fn plans(&self) -> &[PlanRecord] {
+        &self.plans
+    }
+
+    /// Metrics of the first plan (`None` for a given route or no route).
+    pub fn planned(&self) -> Option<Metrics> {
+        self.planned
+    }
+
+    /// Why navigation ended, once it has.
+    pub fn finish(&self) -> Option<Finish> {
+        self.done
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::navigation::Noise;
+
+    #[test]
+    fn the_navigator_asks_for_a_fix_every_n_moves() {
+        let width = 10;
+        let cells = vec![0u8; width * 3];
+        let options = Options {
+            noise: Noise::NONE,
+            ..Options::default()
+        };
+        let mut navigator = Navigator::new(width, 3, &cells, (0, 1), (9, 1), &options).unwrap();
+        let size = options.plan.cell_size;
+        navigator.encoders([0.0, 0.0]);
+        // Teleport the estimate onto each target: every call is an arrival.
+        let mut fixes = 0;
+        for _ in 0..40 {
+            match navigator.next_action() {
+                Action::Wheels(_) => {
+                    let (x, y) = navigator.target().unwrap();
+                    navigator.locate(Pose { x, y, theta: 0.0 });
+                }
+                Action::Fix => {
+                    fixes += 1;
+                    let pose = navigator.estimate();
+                    navigator.fix(pose, 0.0).unwrap();
+                }
+                Action::Done(finish) => {
+                    assert_eq!(finish, Finish::AtGoal);
+                    break;
+                }
+            }
+        }
+        // 9 moves: fixes after moves 5 and 9 (the end).
+        assert_eq!(fixes, 2);
+        assert_eq!(navigator.moves(), 9);
+        assert_eq!(navigator.plans().len(), 2);
+        assert_eq!(navigator.plans()[1].cell, (5, 1));
+        assert!((navigator.estimate().x - 9.5 * size).abs() < 1e-12);
+    }
+}
