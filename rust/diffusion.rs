@@ -1,17 +1,19 @@
 //! Phase 3 (SPEC §4): rules GDLS and GDDS spread the goal distance (GD).
 //!
 //! Three kernels compute the two modes:
-//! - **exact**, costs with a small rational ratio K_D/K_L (1/1.5, 1/1, …): a wave of
-//!   frontier bit planes whose clock counts cost units (1/1.5: a lateral step takes 2
-//!   ticks, a diagonal one 3). A cell's first arrival is its exact cheapest cost; each
-//!   word of cells is touched only on the ticks the front crosses it, so the work is
-//!   linear in the map size.
+//! - **exact**, costs with a small rational ratio K_D/K_L (1/1.5, 1/1, …): a wave whose
+//!   clock counts cost units (1/1.5: a lateral step takes 2 ticks, a diagonal one 3).
+//!   A cell's first arrival is its exact cheapest cost. The wave runs on 8 × 8 tiles of
+//!   cells, one `u64` each, and visits a tile only on the ticks the front crosses it,
+//!   so the work is linear in the map size.
 //! - **exact**, any other positive costs (K_D = √2, …): Dijkstra over cells, since no
 //!   integer clock fits the costs.
 //! - **literal**, the paper's wording: one CA step per ring of cells, values taken once
 //!   and kept, until the start has a value.
 
-use crate::bits::{neighbour_word, spread_word, Direction};
+use crate::bits::{
+    neighbour_word, spread_tile_diagonal, spread_tile_lateral, spread_word, Direction, TilePlane,
+};
 use crate::error::Error;
 use crate::lattice::{BitPlane, Lattice, Point};
 use std::cmp::Ordering;
@@ -186,13 +188,83 @@ fn permitted(permits: &Option<[BitPlane; 4]>, diagonal: usize, index: usize, bit
     }
 }
 
-/// Candidate bits waiting for one future tick, with the list of words holding any.
-struct TickSlot {
-    words: Vec<u64>,
-    touched: Vec<usize>,
+// Layouts of a wave (see `cost_wave`): how the spreads of a batch reach the slots.
+
+/// One tick per batch, the lateral steps to one slot and the diagonal ones to another.
+const SINGLE: u8 = 0;
+/// One tick per batch, lateral and diagonal steps of the same length (1 / 1): one slot.
+const MERGED: u8 = 1;
+/// Two ticks `t`, `t + 1` per batch with steps of 2 and 3 ticks (1 / 1.5): the next
+/// batch's slots get `[lateral(t), lateral(t + 1) | diagonal(t)]`, the one after
+/// `[diagonal(t + 1)]`.
+const PAIR: u8 = 2;
+
+/// Candidate cells of the ticks to come, per tile, and the tiles holding any.
+///
+/// Each tile has `SLOTS` words, tick `t` in slot `t % SLOTS`. The slots form groups of
+/// `BATCH` consecutive ticks, settled together; each group marks the tiles with
+/// candidates in any of its slots in a bit set of tiles (bit `tile % 64` of word
+/// `tile / 64`): marking twice is marking once, so no test decides whether to mark.
+struct Pending<const SLOTS: usize> {
+    tiles: Vec<TileState<SLOTS>>,
+    /// Per group, the marked tiles.
+    marked: Vec<Vec<u64>>,
+}
+
+/// A tile's cells still open to arrival and its candidates, side by side in memory:
+/// a step reads and writes both.
+#[derive(Clone, Copy)]
+struct TileState<const SLOTS: usize> {
+    open: u64,
+    slots: [u64; SLOTS],
+}
+
+impl<const SLOTS: usize> Pending<SLOTS> {
+    fn new(open: &TilePlane, groups: usize) -> Self {
+        let tiles = open.words().len();
+        Pending {
+            tiles: open
+                .words()
+                .iter()
+                .map(|&open| TileState {
+                    open,
+                    slots: [0; SLOTS],
+                })
+                .collect(),
+            marked: vec![vec![0; tiles.div_ceil(64)]; groups],
+        }
+    }
+}
+
+/// Ors the still open cells of `bits[k]` into slot `first + k` of `tile`'s state
+/// `state`, and marks the tile in `marked` when that added any.
+#[inline(always)]
+fn add<const SLOTS: usize, const WORDS: usize>(
+    state: &mut TileState<SLOTS>,
+    first: usize,
+    bits: [u64; WORDS],
+    marked: &mut [u64],
+    tile: usize,
+) {
+    let mut added = 0;
+    for (k, &word) in bits.iter().enumerate() {
+        let word = word & state.open;
+        // `& (SLOTS - 1)`: SLOTS is a power of two, so the index is in range.
+        state.slots[(first + k) & (SLOTS - 1)] |= word;
+        added |= word;
+    }
+    // The tile's bit, set only when something was added (no branch).
+    marked[tile / 64] |= u64::from(added != 0) << (tile % 64);
 }
 
 /// The exact wave: tick `t` settles the cells whose cheapest cost is `t` units.
+///
+/// The wave runs on 8 × 8 tiles ([`TilePlane`]): a front crosses a tile in a handful of
+/// ticks, where it would cross a 64-cell row word one cell per tick. A tick takes the
+/// candidates of its slot, keeps those still open (their first arrival, so their exact
+/// cost), writes their GD, and spreads them to the ticks a lateral and a diagonal step
+/// later. No step is shorter than 2 ticks with 1 / 1.5 (2 and 3 ticks), so two ticks
+/// depend only on earlier ones and settle as one batch.
 fn cost_wave(
     lattice: &Lattice,
     options: &DiffusionOptions,
@@ -200,102 +272,231 @@ fn cost_wave(
     lateral_ticks: u64,
     diagonal_ticks: u64,
 ) -> DistanceField {
-    let (width, height) = (lattice.width(), lattice.height());
     let traversable = lattice.traversable();
-    let words_per_row = traversable.words_per_row();
-    let permits = diagonal_permits(lattice, &traversable, options.corner_cutting);
-    // Cells still open to arrival: traversable and not yet settled.
-    let mut open = traversable.clone();
-    let mut ticks = vec![u64::MAX; width * height];
-    let slot_count = lateral_ticks.max(diagonal_ticks) as usize + 1;
-    let mut slots: Vec<TickSlot> = (0..slot_count)
-        .map(|_| TickSlot {
-            words: vec![0; words_per_row * height],
-            touched: Vec::new(),
-        })
-        .collect();
-    let goal_index = goal.1 * words_per_row + goal.0 / 64;
-    slots[0].words[goal_index] = 1u64 << (goal.0 % 64);
-    slots[0].touched.push(goal_index);
-    let mut waiting = 1usize;
-    let mut frontier: Vec<(usize, u64)> = Vec::new();
-    let mut tick = 0u64;
-    let mut last_tick = 0u64;
-    while waiting > 0 {
-        let slot = (tick % slot_count as u64) as usize;
-        let touched = std::mem::take(&mut slots[slot].touched);
-        waiting -= touched.len();
+    let permits = diagonal_permits(lattice, &traversable, options.corner_cutting)
+        .map(|planes| planes.map(|plane| TilePlane::from_plane(&plane)));
+    let open = TilePlane::from_plane(&traversable);
+    let permits = permits.as_ref();
+    let ticks = (lateral_ticks as usize, diagonal_ticks as usize);
+    match ticks {
+        (2, 3) => wave::<4, 2, PAIR>(open, permits, options, goal, ticks),
+        (lateral, diagonal) if lateral == diagonal => {
+            wave::<4, 1, MERGED>(open, permits, options, goal, ticks)
+        }
+        (lateral, diagonal) if lateral.max(diagonal) <= 4 => {
+            wave::<4, 1, SINGLE>(open, permits, options, goal, ticks)
+        }
+        _ => wave::<32, 1, SINGLE>(open, permits, options, goal, ticks),
+    }
+}
+
+/// The wave of [`cost_wave`] over the open cells `open`, `BATCH` ticks at a time with
+/// the `LAYOUT` of spreads, and a ring of `SLOTS` ticks (a power of two, at least the
+/// longest step and two groups); `permits` restrict the diagonal steps when corners may
+/// not be cut.
+fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
+    open: TilePlane,
+    permits: Option<&[TilePlane; 4]>,
+    options: &DiffusionOptions,
+    goal: Point,
+    (lateral_ticks, diagonal_ticks): (usize, usize),
+) -> DistanceField {
+    let (width, height) = (open.width(), open.height());
+    let mut values = vec![f64::INFINITY; width * height];
+    let unit = options.lateral_cost / lateral_ticks as f64;
+    let mut pending = Pending::<SLOTS>::new(&open, SLOTS / BATCH);
+    let (goal_tile, goal_bit) = open.locate(goal.0, goal.1);
+    add(
+        &mut pending.tiles[goal_tile],
+        0,
+        [goal_bit],
+        &mut pending.marked[0],
+        goal_tile,
+    );
+    // The stop cell counts only if the wave can settle it at all.
+    let stop = options
+        .stop_at
+        .filter(|&(x, y)| x < width && y < height)
+        .map(|(x, y)| open.locate(x, y))
+        .filter(|&(tile, bit)| open.words()[tile] & bit != 0);
+    // The first tick of the two groups a batch reaches, after the batch's first tick
+    // (MERGED reaches one; its second group, never added to, is any other).
+    let (near, far) = match LAYOUT {
+        PAIR => (2, 4),
+        MERGED => (lateral_ticks, lateral_ticks + 1),
+        _ => (lateral_ticks, diagonal_ticks),
+    };
+    let offsets: [isize; 9] = std::array::from_fn(|side| open.offset(side));
+    let mut frontier: Vec<(usize, [u64; BATCH])> = Vec::new();
+    let mut tick = 0usize;
+    let mut last_tick = 0usize;
+    let mut quiet = 0usize;
+    let mut stop_tick = None;
+    loop {
+        // Settle the batch of ticks tick..tick + BATCH: the marked tiles, in index order.
+        let first_slot = tick & (SLOTS - 1);
+        let group = first_slot / BATCH;
+        let mut latest = 0u64;
         frontier.clear();
-        for &index in &touched {
-            let arrived = std::mem::take(&mut slots[slot].words[index]) & open.words()[index];
-            if arrived != 0 {
-                open.words_mut()[index] &= !arrived;
-                frontier.push((index, arrived));
-                write_cells(index, arrived, words_per_row, width, |cell| {
-                    ticks[cell] = tick
-                });
+        let mut marked = std::mem::take(&mut pending.marked[group]);
+        // Eight words (512 tiles) at a time: most of a large map has no mark.
+        for (chunk_index, chunk) in marked.chunks_mut(8).enumerate() {
+            if chunk.iter().fold(0, |any, &word| any | word) == 0 {
+                continue;
+            }
+            for (offset, word) in chunk.iter_mut().enumerate() {
+                let index = chunk_index * 8 + offset;
+                let mut rest = std::mem::take(word);
+                while rest != 0 {
+                    // The lowest marked tile, then the mark cleared (`rest & (rest - 1)`).
+                    let tile = index * 64 + rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    let state = &mut pending.tiles[tile];
+                    let mut still_open = state.open;
+                    let arrived: [u64; BATCH] = std::array::from_fn(|k| {
+                        let slot = &mut state.slots[(first_slot + k) & (SLOTS - 1)];
+                        let bits = std::mem::take(slot) & still_open;
+                        still_open &= !bits;
+                        bits
+                    });
+                    state.open = still_open;
+                    if let Some((stop_tile, stop_bit)) = stop {
+                        if tile == stop_tile {
+                            if let Some(offset) =
+                                arrived.iter().position(|&bits| bits & stop_bit != 0)
+                            {
+                                stop_tick = Some(tick + offset);
+                            }
+                        }
+                    }
+                    if arrived.iter().any(|&bits| bits != 0) {
+                        latest |= arrived[BATCH - 1];
+                        write_tile(&open, &mut values, tile, arrived, tick as f64 * unit, unit);
+                        frontier.push((tile, arrived));
+                    }
+                }
             }
         }
-        slots[slot].touched = touched;
-        slots[slot].touched.clear();
+        pending.marked[group] = marked;
         if !frontier.is_empty() {
-            last_tick = tick;
+            last_tick = tick + usize::from(latest != 0) * (BATCH - 1);
         }
-        if let Some((x, y)) = options.stop_at {
-            if ticks[y * width + x] != u64::MAX {
+        if let Some(settled_at) = stop_tick {
+            // The route needs nothing past the stop cell's tick.
+            last_tick = settled_at;
+            break;
+        }
+        // Spread the batch into the two groups it reaches.
+        let near_first = (tick + near) & (SLOTS - 1);
+        let far_first = (tick + far) & (SLOTS - 1);
+        let (near_group, far_group) = (near_first / BATCH, far_first / BATCH);
+        debug_assert!(near_group != far_group);
+        let mut near_marked = std::mem::take(&mut pending.marked[near_group]);
+        let mut far_marked = std::mem::take(&mut pending.marked[far_group]);
+        let mut spread_any = 0u64;
+        for &(tile, arrived) in &frontier {
+            let lateral = arrived.map(spread_tile_lateral);
+            let diagonal = arrived.map(|bits| {
+                spread_tile_diagonal(match permits {
+                    None => [bits; 4],
+                    Some(planes) => planes.each_ref().map(|plane| bits & plane.words()[tile]),
+                })
+            });
+            let last = BATCH - 1;
+            let mut add_side = |side: usize| {
+                let target = tile.wrapping_add_signed(offsets[side]);
+                let words = &mut pending.tiles[target];
+                match LAYOUT {
+                    PAIR => {
+                        let bits = [lateral[0][side], lateral[last][side] | diagonal[0][side]];
+                        add(words, near_first, bits, &mut near_marked, target);
+                        let bits = [diagonal[last][side]];
+                        add(words, far_first, bits, &mut far_marked, target);
+                    }
+                    MERGED => {
+                        let bits = [lateral[0][side] | diagonal[0][side]];
+                        add(words, near_first, bits, &mut near_marked, target);
+                    }
+                    _ => {
+                        add(
+                            words,
+                            near_first,
+                            [lateral[0][side]],
+                            &mut near_marked,
+                            target,
+                        );
+                        add(
+                            words,
+                            far_first,
+                            [diagonal[0][side]],
+                            &mut far_marked,
+                            target,
+                        );
+                    }
+                }
+            };
+            // The own tile and the four edge tiles without a test (a front crossing a
+            // tile reaches about half of the edges, which no branch predicts); the
+            // corner tiles only when a corner cell stepped out.
+            for side in 0..5 {
+                add_side(side);
+            }
+            let any = arrived.iter().fold(0, |any, &bits| any | bits);
+            if any & TILE_CORNERS != 0 {
+                for side in 5..9 {
+                    add_side(side);
+                }
+            }
+            spread_any |= any;
+        }
+        pending.marked[near_group] = near_marked;
+        pending.marked[far_group] = far_marked;
+        // Nothing settled for as long as the longest step: nothing is under way.
+        if spread_any != 0 {
+            quiet = 0;
+        } else {
+            quiet += BATCH;
+            if quiet > lateral_ticks.max(diagonal_ticks) {
                 break;
             }
         }
-        for &(index, bits) in &frontier {
-            let (y, column) = (index / words_per_row, index % words_per_row);
-            let moves = Direction::LATERAL
-                .iter()
-                .map(|&dir| (dir, bits, lateral_ticks))
-                .chain(
-                    Direction::DIAGONAL
-                        .iter()
-                        .enumerate()
-                        .map(|(number, &dir)| {
-                            (
-                                dir,
-                                permitted(&permits, number, index, bits),
-                                diagonal_ticks,
-                            )
-                        }),
-                );
-            for (dir, sources, delay) in moves {
-                let target_slot = &mut slots[((tick + delay) % slot_count as u64) as usize];
-                spread_word(&open, dir, y, column, sources, |row, word, reached| {
-                    let target = row * words_per_row + word;
-                    let fresh = reached & open.words()[target];
-                    if fresh != 0 {
-                        if target_slot.words[target] == 0 {
-                            target_slot.touched.push(target);
-                            waiting += 1;
-                        }
-                        target_slot.words[target] |= fresh;
-                    }
-                });
-            }
-        }
-        tick += 1;
+        tick += BATCH;
     }
-    let unit = options.lateral_cost / lateral_ticks as f64;
-    let values = ticks
-        .into_iter()
-        .map(|t| {
-            if t == u64::MAX {
-                f64::INFINITY
-            } else {
-                t as f64 * unit
-            }
-        })
-        .collect();
     DistanceField {
         width,
         height,
         values,
-        steps: last_tick as usize,
+        steps: last_tick,
+    }
+}
+
+/// The four corner cells of a tile: only they step into the corner tiles.
+const TILE_CORNERS: u64 = 1 | 1 << 7 | 1 << 56 | 1 << 63;
+
+/// Writes the GD of the cells of tile `tile` settled by a batch: `arrived[k]` holds the
+/// cells of the batch's tick `k`, whose GD is `first_value + k * unit`.
+#[inline]
+fn write_tile<const BATCH: usize>(
+    plane: &TilePlane,
+    values: &mut [f64],
+    tile: usize,
+    arrived: [u64; BATCH],
+    first_value: f64,
+    unit: f64,
+) {
+    let width = plane.width();
+    let (x, y) = plane.origin(tile);
+    let first = y * width + x;
+    let later = if BATCH > 1 { arrived[BATCH - 1] } else { 0 };
+    // Indexed by whether the cell settled at the later tick: no branch.
+    let choices = [first_value, first_value + unit];
+    let mut rest = arrived.iter().fold(0, |all, &bits| all | bits);
+    while rest != 0 {
+        // The lowest set bit: row bit / 8, column bit % 8 of the tile.
+        let bit = rest.trailing_zeros() as usize;
+        values[first + (bit >> 3) * width + (bit & 7)] = choices[(later >> bit & 1) as usize];
+        // Clear the lowest set bit.
+        rest &= rest - 1;
     }
 }
 
@@ -569,6 +770,70 @@ mod tests {
         // Ring 1 around the goal, then ring 2 reaches the start and the spread stops.
         assert_eq!(&values[..4], &[0.0, 1.0, 2.0, f64::INFINITY]);
         assert_eq!(&values[5..8], &[1.0, 1.5, 2.5]);
+    }
+
+    /// A seeded lattice with blocked cells and a goal, without a random-number crate.
+    fn scattered_lattice(width: usize, height: usize, seed: u64) -> Lattice {
+        let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+        let mut text = String::new();
+        for y in 0..height {
+            for x in 0..width {
+                // xorshift64
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let cell = match (x, y) {
+                    (1, 2) => 'G',
+                    _ if state % 100 < 22 => '#',
+                    _ if state % 100 < 26 => 'W',
+                    _ => '.',
+                };
+                text.push(cell);
+            }
+            text.push('\n');
+        }
+        Lattice::from_ascii(&text).unwrap()
+    }
+
+    #[test]
+    fn every_tick_layout_equals_dijkstra() {
+        // Ratios of each wave layout: 2 / 3 in pairs of ticks, 1 / 1 merged, small and
+        // large single-tick rings, and a diagonal step shorter than the lateral one.
+        let ratios = [
+            (1.0, 1.5),
+            (1.0, 1.0),
+            (1.0, 2.0),
+            (1.0, 3.0),
+            (0.75, 1.0),
+            (1.0, 0.75),
+            (1.5, 1.0),
+            (1.0, 1.4),
+        ];
+        for (lateral_cost, diagonal_cost) in ratios {
+            for (width, height, seed) in [(9, 7, 1), (64, 5, 2), (67, 19, 3), (130, 33, 4)] {
+                let lattice = scattered_lattice(width, height, seed);
+                for corner_cutting in [true, false] {
+                    let options = DiffusionOptions {
+                        lateral_cost,
+                        diagonal_cost,
+                        corner_cutting,
+                        ..Default::default()
+                    };
+                    let wave = diffuse_goal_distance(&lattice, &options).unwrap();
+                    let reference = dijkstra(&lattice, &options, lattice.goal().unwrap());
+                    for (index, (&got, &want)) in
+                        wave.values().iter().zip(reference.values()).enumerate()
+                    {
+                        let same = got == want || (got - want).abs() <= 1e-9 * want.max(1.0);
+                        assert!(
+                            same,
+                            "{lateral_cost}/{diagonal_cost} {width}x{height} cut {corner_cutting} \
+                             cell {index}: {got} != {want}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Phase 1 (SPEC §2): rules OE and WE enlarge obstacles and walls into free cells.
 
-use crate::bits::{neighbour_word, Direction};
+use crate::bits::dilate;
 use crate::lattice::{CellState, Lattice};
 
 /// What an enlargement did.
@@ -30,6 +30,9 @@ pub struct EnlargeStats {
 /// ```
 pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
     let mut stats = EnlargeStats::default();
+    if steps == 0 {
+        return stats;
+    }
     let words_per_row = lattice.wall.words_per_row();
     let height = lattice.height();
     let outside_is_obstacle = lattice.outside() == CellState::Obstacle;
@@ -43,6 +46,10 @@ pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
         let wall_like = union_plane(lattice, |l, i| {
             l.wall.words()[i] | l.virtual_wall.words()[i]
         });
+        // Blocked cells themselves are never free, so the dilations (which include the
+        // cell) give "some neighbour is obstacle-like / wall-like" on the free cells.
+        let near_obstacles = dilate(&obstacle_like, outside_is_obstacle);
+        let near_walls = dilate(&wall_like, outside_is_wall);
         let mut changed = 0usize;
         for y in 0..height {
             for word in 0..words_per_row {
@@ -55,8 +62,8 @@ pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
                     new_walls[index] = 0;
                     continue;
                 }
-                let near_obstacle = any_neighbour(&obstacle_like, y, word, outside_is_obstacle);
-                let near_wall = any_neighbour(&wall_like, y, word, outside_is_wall);
+                let near_obstacle = near_obstacles.words()[index];
+                let near_wall = near_walls.words()[index];
                 // OE has priority: WE only where no obstacle is adjacent.
                 new_obstacles[index] = free & near_obstacle;
                 new_walls[index] = free & !near_obstacle & near_wall;
@@ -97,14 +104,6 @@ fn union_plane(
         *word = combine(lattice, index);
     }
     plane
-}
-
-/// Cells of the word with at least one of their eight neighbours set.
-#[inline]
-fn any_neighbour(plane: &crate::lattice::BitPlane, y: usize, word: usize, fill: bool) -> u64 {
-    Direction::RING.iter().fold(0, |acc, &dir| {
-        acc | neighbour_word(plane, dir, y, word, fill)
-    })
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! corner share three cells, so each corner is one test:
 //! `T(c) & B(a) & B(b) & B(d) & (B(first) | B(last))`.
 
-use crate::bits::{neighbour_word, Direction};
+use crate::bits::{ring_words, Direction};
 use crate::lattice::{BitPlane, CellState, Lattice};
 
 /// What shading did.
@@ -19,14 +19,18 @@ pub struct ShadeStats {
 }
 
 /// For each free corner: the three ring cells both runs share, then the two cells
-/// that end one run or the other (SPEC §3 table).
-const CORNER_PATTERNS: [(Direction, [Direction; 3], [Direction; 2]); 4] = {
+/// that end one run or the other (SPEC §3 table), as indices in ring order
+/// (0 N, 1 NE, 2 E, 3 SE, 4 S, 5 SW, 6 W, 7 NW).
+const CORNER_PATTERNS: [(usize, [usize; 3], [usize; 2]); 4] = {
+    const fn ring(dir: Direction) -> usize {
+        dir as usize
+    }
     use Direction::*;
     [
-        (NW, [E, SE, S], [NE, SW]),
-        (NE, [S, SW, W], [SE, NW]),
-        (SE, [W, NW, N], [SW, NE]),
-        (SW, [N, NE, E], [NW, SE]),
+        (ring(NW), [ring(E), ring(SE), ring(S)], [ring(NE), ring(SW)]),
+        (ring(NE), [ring(S), ring(SW), ring(W)], [ring(SE), ring(NW)]),
+        (ring(SE), [ring(W), ring(NW), ring(N)], [ring(SW), ring(NE)]),
+        (ring(SW), [ring(N), ring(NE), ring(E)], [ring(NW), ring(SE)]),
     ]
 };
 
@@ -75,18 +79,18 @@ pub fn shade_concave_observed(
             if free == 0 {
                 continue;
             }
-            let b = |dir| neighbour_word(&b_plane, dir, y, word, outside_in_b);
+            // B and T of the eight neighbours, in ring order.
+            let b = ring_words(&b_plane, y, word, outside_in_b);
+            let t = ring_words(&t_plane, y, word, false);
             let mut triggered = 0;
             for (corner, shared, ends) in CORNER_PATTERNS {
-                let corner_open = neighbour_word(&t_plane, corner, y, word, false);
-                if corner_open == 0 {
-                    continue;
-                }
-                triggered |= corner_open
-                    & b(shared[0])
-                    & b(shared[1])
-                    & b(shared[2])
-                    & (b(ends[0]) | b(ends[1]));
+                // A free corner, the three ring cells both runs share in B, and one of
+                // the two run ends in B.
+                triggered |= t[corner]
+                    & b[shared[0]]
+                    & b[shared[1]]
+                    & b[shared[2]]
+                    & (b[ends[0]] | b[ends[1]]);
             }
             let shaded = free & triggered;
             if shaded != 0 {
