@@ -256,15 +256,33 @@ impl Lattice {
                 cells: cells.len(),
             });
         }
+        // The maximum vectorises; the position is looked up only for the error.
+        if cells.iter().max() > Some(&7) {
+            let index = cells.iter().position(|&code| code > 7).unwrap_or_default();
+            return Err(Error::BadCellValue {
+                x: index % width,
+                y: index / width,
+                value: cells[index] as i64,
+            });
+        }
+        let [wall, obstacle, virtual_wall, virtual_obstacle, shaded, starts, goals] =
+            crate::bits::pack_codes(cells, width, height, [1, 2, 3, 4, 7, 5, 6]);
         let mut lattice = Lattice::new(width, height);
-        for (index, &code) in cells.iter().enumerate() {
-            let (x, y) = (index % width, index / width);
-            let state = CellState::from_code(code).ok_or(Error::BadCellValue {
-                x,
-                y,
-                value: code as i64,
-            })?;
-            lattice.put(x, y, state)?;
+        (lattice.wall, lattice.obstacle, lattice.shaded) = (wall, obstacle, shaded);
+        (lattice.virtual_wall, lattice.virtual_obstacle) = (virtual_wall, virtual_obstacle);
+        for (plane, what) in [(&starts, "start"), (&goals, "goal")] {
+            if plane.count_ones() > 1 {
+                return Err(Error::InvalidParameter(format!(
+                    "more than one {what} cell"
+                )));
+            }
+            let mut found = None;
+            for_each_one(plane, |x, y| found = Some((x, y)));
+            if what == "start" {
+                lattice.start = found;
+            } else {
+                lattice.goal = found;
+            }
         }
         Ok(lattice)
     }
@@ -294,28 +312,6 @@ impl Lattice {
             }
         }
         Lattice::from_codes(width, rows.len(), &codes)
-    }
-
-    fn put(&mut self, x: usize, y: usize, state: CellState) -> Result<(), Error> {
-        match state {
-            CellState::Free => {}
-            CellState::Wall => self.wall.set(x, y, true),
-            CellState::Obstacle => self.obstacle.set(x, y, true),
-            CellState::VirtualWall => self.virtual_wall.set(x, y, true),
-            CellState::VirtualObstacle => self.virtual_obstacle.set(x, y, true),
-            CellState::Shaded => self.shaded.set(x, y, true),
-            CellState::Start => {
-                if self.start.replace((x, y)).is_some() {
-                    return Err(Error::InvalidParameter("more than one start cell".into()));
-                }
-            }
-            CellState::Goal => {
-                if self.goal.replace((x, y)).is_some() {
-                    return Err(Error::InvalidParameter("more than one goal cell".into()));
-                }
-            }
-        }
-        Ok(())
     }
 
     /// Columns.

@@ -190,7 +190,9 @@ pub fn map_lattice(
             cells: cells.len(),
         });
     }
-    if let Some(index) = cells.iter().position(|&cell| cell > 2) {
+    // The maximum vectorises; the position is looked up only for the error.
+    if cells.iter().max() > Some(&2) {
+        let index = cells.iter().position(|&cell| cell > 2).unwrap_or_default();
         return Err(Error::BadCellValue {
             x: index % width,
             y: index / width,
