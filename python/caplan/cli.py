@@ -671,6 +671,9 @@ def reproduce_command(out: Path, pairs: int, seed: int, overwrite: bool) -> None
 
 # The navigation commands (simulate, export-webots) register themselves on `main`.
 import caplan.navigation_cli  # noqa: E402
+from caplan.bench import bench  # noqa: E402
+
+main.add_command(bench)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

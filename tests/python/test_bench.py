@@ -1,0 +1,177 @@
+"""``caplan bench`` at a small size: the maps, the agreement checks and the report.
+
+Times are not asserted (speed is measured by running the benchmark, not in tests); the
+peers that are not installed are skipped.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import caplan
+from caplan import bench
+
+SIZE = 64
+
+
+def test_room_maps_are_seeded_walled_and_connected() -> None:
+    grid = bench.room_map(SIZE, seed=5)
+    assert np.array_equal(grid, bench.room_map(SIZE, seed=5))
+    assert not np.array_equal(grid, bench.room_map(SIZE, seed=6))
+    assert set(np.unique(grid)) <= {0, 1, 2}
+    border = np.concatenate([grid[0], grid[-1], grid[:, 0], grid[:, -1]])
+    assert (border == 1).all()
+    # Every free cell is reachable from the centre, also after one enlargement step.
+    goal = bench.bench_map("rooms", grid).start
+    for inflate in (0, 1):
+        free = caplan._core.preprocess(grid, "PATHP+D", inflate=inflate) == 0
+        field = caplan.goal_distance(grid, goal=goal, inflate=inflate)
+        assert np.isfinite(field[free]).all()
+
+
+def test_random_map_has_the_density_asked() -> None:
+    grid = bench.random_map(256, 0.2, seed=1)
+    assert set(np.unique(grid)) <= {0, 2}
+    assert abs(float((grid == 2).mean()) - 0.2) < 0.01
+
+
+def test_bench_maps_add_the_random_map_at_1024() -> None:
+    names = [item.name for item in bench.bench_maps([SIZE], seed=0)]
+    assert names == [f"rooms-{SIZE}"]
+    bench_map = bench.bench_maps([SIZE])[0]
+    height, width = bench_map.grid.shape
+    for x, y in (bench_map.goal, bench_map.start, bench_map.target):
+        assert 0 <= x < width and 0 <= y < height and bench_map.grid[y, x] == 0
+
+
+def test_check_field_catches_a_wrong_field() -> None:
+    grid = bench.room_map(SIZE, seed=2)
+    goal = bench.bench_map("rooms", grid).goal
+    field = caplan.goal_distance(grid, goal=goal)
+    bench.check_field(field, field.copy(), "same")
+    finite = np.argwhere(np.isfinite(field) & (field > 0))
+    y, x = finite[len(finite) // 2]
+    wrong = field.copy()
+    wrong[y, x] += 0.5
+    with pytest.raises(bench.AgreementError, match="differ"):
+        bench.check_field(wrong, field, "one value off")
+    unreached = field.copy()
+    unreached[y, x] = math.inf
+    with pytest.raises(bench.AgreementError, match="reachability"):
+        bench.check_field(unreached, field, "one cell unreachable")
+    with pytest.raises(bench.AgreementError, match="shape"):
+        bench.check_field(field[1:], field, "cropped")
+
+
+def test_path_cost_checks_the_steps() -> None:
+    free = np.ones((3, 3), bool)
+    assert bench.path_cost([(0, 0), (1, 1), (2, 1)], free, 1.0, 1.5) == 2.5
+    with pytest.raises(bench.AgreementError, match="neighbour"):
+        bench.path_cost([(0, 0), (2, 2)], free, 1.0, 1.5)
+    free[1, 1] = False
+    with pytest.raises(bench.AgreementError, match="blocked"):
+        bench.path_cost([(0, 0), (1, 1)], free, 1.0, 1.5)
+
+
+@pytest.mark.skipif(importlib.util.find_spec("tcod") is None, reason="tcod is not installed")
+def test_caplan_field_equals_tcod_dijkstra2d_and_a_wrong_one_is_refused(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    bench_map = bench.bench_maps([SIZE], seed=3)[0]
+    reference = bench.tcod_reference(bench_map.grid, bench_map.goal)
+    bench.check_field(caplan.goal_distance(bench_map.grid, goal=bench_map.goal), reference, "ok")
+    real = caplan.goal_distance
+
+    def off_by_half(*args: object, **kwargs: object) -> np.ndarray:
+        field = real(*args, **kwargs)
+        field[np.isfinite(field) & (field > 3)] += 0.5
+        return field
+
+    monkeypatch.setattr(caplan, "goal_distance", off_by_half)
+    with pytest.raises(bench.AgreementError):
+        bench.field_rows(bench_map, ["tcod"], runs=1, memory=False)
+
+
+def test_harness_times_caplan_and_every_installed_peer() -> None:
+    installed, missing = bench.installed_peers()
+    assert sorted(installed + missing) == sorted(bench.PEERS)
+    report = bench.run_bench([SIZE], runs=1, tasks=("field", "route", "ecr"))
+    assert report.installed == installed and report.missing == missing
+    tools = {(row.task, row.tool) for row in report.rows}
+    assert {("field", "caplan"), ("route", "caplan PATHP+D"), ("ecr", "caplan PATHP+D+S")} <= tools
+    expected = {
+        "tcod": {("field", "tcod.dijkstra2d"), ("field", "tcod.Dijkstra"), ("route", "tcod.AStar")},
+        "scipy": {("field", "scipy.dijkstra")},
+        "scikit-image": {("field", "skimage.MCP")},
+        "pyastar2d": {("route", "pyastar2d")},
+        "w9-pathfinding": {("field", "w9.Dijkstra"), ("route", "w9.AStar")},
+    }
+    for peer in installed:
+        assert expected[peer] <= tools
+    for peer in missing:
+        assert not expected[peer] & tools
+    for row in report.rows:
+        # Every installed peer agrees with caplan on these maps, so every row is timed.
+        assert row.timing is not None and row.agrees is not False, row
+        assert row.timing.min <= row.timing.median <= row.timing.max
+        assert row.timing.peak_mb is None or row.timing.peak_mb >= 0
+    if "tcod" in installed:
+        assert all(row.agrees for row in report.rows)
+
+
+def test_without_peers_only_caplan_runs() -> None:
+    report = bench.run_bench([SIZE], peers=[], runs=1, tasks=("field",), memory=False)
+    assert [row.tool for row in report.rows] == ["caplan"]
+    assert report.rows[0].note.startswith("unchecked")
+    assert bench.fastest_peer_ratios(report.rows) == []
+
+
+def test_json_report_structure() -> None:
+    result = CliRunner().invoke(
+        bench.bench, ["--sizes", str(SIZE), "--runs", "1", "--tasks", "field,route", "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert set(data) == {"machine", "settings", "peers", "results", "ratios", "field_time_exponent"}
+    assert data["settings"]["sizes"] == [SIZE]
+    assert set(data["peers"]) == {"installed", "missing"}
+    assert {"cpu", "cores", "python", "numpy", "caplan", "peers"} <= set(data["machine"])
+    for row in data["results"]:
+        assert {"task", "map", "size", "tool", "agrees", "note"} <= set(row)
+        if "median_s" in row:
+            assert row["min_s"] <= row["median_s"] <= row["max_s"]
+            assert row["runs"] == 1
+    for entry in data["ratios"]:
+        assert entry["ratio"] == pytest.approx(entry["fastest_peer_s"] / entry["median_s"])
+        assert entry["task"] in ("field", "route")
+
+
+def test_tables_and_missing_peers_are_listed() -> None:
+    result = CliRunner().invoke(
+        bench.bench, ["--sizes", str(SIZE), "--runs", "1", "--tasks", "field", "--no-memory"]
+    )
+    assert result.exit_code == 0, result.output
+    assert "goal-distance field" in result.stdout
+    missing = bench.installed_peers()[1]
+    if missing:
+        assert "not installed" in result.stderr
+
+
+def test_paper_workload_runs_in_the_core_and_as_a_command() -> None:
+    rows = bench.paper_rows(seed=0, runs=1)
+    assert [row.tool for row in rows] == ["caplan core", "caplan compare (command)"]
+    assert all(row.agrees and row.timing is not None for row in rows)
+
+
+@pytest.mark.parametrize(
+    ("option", "value"), [("--peers", "fastpath"), ("--tasks", "sprint"), ("--sizes", "4")]
+)
+def test_bad_options_are_usage_errors(option: str, value: str) -> None:
+    result = CliRunner().invoke(bench.bench, [option, value, "--runs", "1"])
+    assert result.exit_code == 2
