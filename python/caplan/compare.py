@@ -159,7 +159,9 @@ def _plan_pairs(
     out: list[dict[str, dict[str, Any]]] = []
     for first in range(0, len(pairs), CHUNK_PAIRS):
         chunk = pairs[first : first + CHUNK_PAIRS]
-        plans = _core.plan_many(cells, chunk, list(variants), **options)
+        # The summaries hold no field, so the diffusion may stop once the start has its
+        # GD: the route is the same.
+        plans = _core.plan_many(cells, chunk, list(variants), stop_at_start=True, **options)
         for offset in range(len(chunk)):
             results = {}
             for plan in plans[offset * len(variants) : (offset + 1) * len(variants)]:
