@@ -516,6 +516,23 @@ pub fn for_each_one(plane: &BitPlane, mut visit: impl FnMut(usize, usize)) {
     }
 }
 
+/// Test support: a map of codes 0/1/2 from text rows, `W` wall, `#` obstacle, anything
+/// else free; returns `(width, height, cells)`.
+#[cfg(test)]
+pub(crate) fn map_from_text(text: &str) -> (usize, usize, Vec<u8>) {
+    let rows: Vec<&str> = text.lines().collect();
+    let cells = rows
+        .iter()
+        .flat_map(|row| row.chars())
+        .map(|c| match c {
+            'W' => 1,
+            '#' => 2,
+            _ => 0,
+        })
+        .collect();
+    (rows[0].len(), rows.len(), cells)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

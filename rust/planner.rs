@@ -346,19 +346,7 @@ pub fn goal_distance(
 mod tests {
     use super::*;
 
-    fn cells(text: &str) -> (usize, usize, Vec<u8>) {
-        let rows: Vec<&str> = text.lines().collect();
-        let codes = rows
-            .iter()
-            .flat_map(|row| row.chars())
-            .map(|c| match c {
-                'W' => 1,
-                '#' => 2,
-                _ => 0,
-            })
-            .collect();
-        (rows[0].len(), rows.len(), codes)
-    }
+    use crate::lattice::map_from_text as cells;
 
     #[test]
     fn goal_distance_spreads_over_every_reachable_cell() {

@@ -654,20 +654,7 @@ fn distance_to_polyline(point: (f64, f64), points: &[(f64, f64)]) -> f64 {
 mod tests {
     use super::*;
 
-    /// A map from text: `W` wall, `#` obstacle, anything else free.
-    fn map(text: &str) -> (usize, usize, Vec<u8>) {
-        let rows: Vec<&str> = text.lines().collect();
-        let cells = rows
-            .iter()
-            .flat_map(|row| row.chars())
-            .map(|c| match c {
-                'W' => 1,
-                '#' => 2,
-                _ => 0,
-            })
-            .collect();
-        (rows[0].len(), rows.len(), cells)
-    }
+    use crate::lattice::map_from_text as map;
 
     /// A 16 x 11 room with a wall border and a block of obstacles in the middle.
     fn room() -> (usize, usize, Vec<u8>) {

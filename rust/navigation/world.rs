@@ -258,17 +258,8 @@ mod tests {
     use super::*;
 
     fn world(text: &str) -> World {
-        let rows: Vec<&str> = text.lines().collect();
-        let cells: Vec<u8> = rows
-            .iter()
-            .flat_map(|row| row.chars())
-            .map(|c| match c {
-                'W' => 1,
-                '#' => 2,
-                _ => 0,
-            })
-            .collect();
-        World::new(rows[0].len(), rows.len(), &cells, 0.1, 0.04)
+        let (width, height, cells) = crate::lattice::map_from_text(text);
+        World::new(width, height, &cells, 0.1, 0.04)
     }
 
     #[test]
