@@ -758,6 +758,7 @@ def paper_rows(seed: int, runs: int) -> list[Row]:
             corner_cutting=True,
             literal=False,
             cell_size=1.0,
+            stop_at_start=True,  # as `caplan compare` plans: the summaries keep no field
         )
 
     plans, timing = time_calls(core, runs)
