@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -246,6 +247,14 @@ class TestCompare:
         assert result.exit_code == 0
         with Image.open(chart) as picture:
             assert picture.size[0] > 100
+
+    def test_plot_without_matplotlib_says_how_to_install_it(self, runner, tmp_path, monkeypatch):
+        monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib fails
+        message = error_of(
+            runner, "compare", MAPS / "demo.png", "--pairs", "2", "--plot", tmp_path / "c.png"
+        )
+        assert "pip install 'caplan[plot]'" in message
+        assert not (tmp_path / "c.png").exists()
 
     def test_bad_variant_list(self, runner):
         message = error_of(runner, "compare", MAPS / "demo.png", "--variants", "PATHP,nope")
