@@ -18,7 +18,7 @@ use pyo3::types::PyDict;
 /// Measures of one route (SPEC §7); lengths in metres when the map has a cell size.
 #[pyclass(name = "Metrics", module = "caplan._core", frozen, get_all)]
 #[derive(Clone)]
-struct PyMetrics {
+pub(crate) struct PyMetrics {
     /// 1 per lateral and 1.5 per diagonal move, for every variant.
     distance: f64,
     /// Cost under the planner's own K_L / K_D.
@@ -55,7 +55,7 @@ impl From<Metrics> for PyMetrics {
 #[pymethods]
 impl PyMetrics {
     /// The metrics as a plain dict.
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    pub(crate) fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
         dict.set_item("distance", self.distance)?;
         dict.set_item("cost", self.cost)?;

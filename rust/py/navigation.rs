@@ -7,8 +7,8 @@
 //! metres along the columns and the rows, origin at the map's top-left corner, θ from
 //! +x towards +y.
 
-use super::convert::{grid_cells, point, points_array};
-use crate::metrics::Metrics;
+use super::convert::{array_2d, grid_cells, point, points_array};
+use super::PyMetrics;
 use crate::navigation::{
     self, Action, ContactMode, Controller, Navigator, Noise, Options, Pose, Robot, Run, Slip,
 };
@@ -194,27 +194,6 @@ fn options_of(
     })
 }
 
-fn metrics_dict<'py>(py: Python<'py>, metrics: &Metrics) -> PyResult<Bound<'py, PyDict>> {
-    let dict = PyDict::new(py);
-    dict.set_item("distance", metrics.distance)?;
-    dict.set_item("cost", metrics.cost)?;
-    dict.set_item("length", metrics.length)?;
-    dict.set_item("moves", metrics.moves)?;
-    dict.set_item("lateral", metrics.lateral)?;
-    dict.set_item("diagonal", metrics.diagonal)?;
-    dict.set_item("rotations", metrics.rotations)?;
-    dict.set_item("turning_deg", metrics.turning_deg)?;
-    Ok(dict)
-}
-
-fn rows<'py>(py: Python<'py>, columns: usize, values: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
-    let count = values.len() / columns;
-    Array2::from_shape_vec((count, columns), values)
-        .expect("whole rows")
-        .into_pyarray(py)
-}
-
-/// The Python view of a run: plain values and new arrays.
 fn run_dict<'py>(py: Python<'py>, run: Run) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
     dict.set_item("outcome", run.outcome.name())?;
@@ -246,28 +225,28 @@ fn run_dict<'py>(py: Python<'py>, run: Run) -> PyResult<Bound<'py, PyDict>> {
     dict.set_item(
         "planned",
         match &run.planned {
-            Some(metrics) => Some(metrics_dict(py, metrics)?),
+            Some(metrics) => Some(PyMetrics::from(*metrics).to_dict(py)?),
             None => None,
         },
     )?;
 
     let samples = &run.samples;
     let times: Vec<f64> = samples.iter().map(|sample| sample.time).collect();
-    let poses = samples
+    let poses: Vec<f64> = samples
         .iter()
         .flat_map(|sample| [sample.pose.x, sample.pose.y, sample.pose.theta])
         .collect();
-    let odometry = samples
+    let odometry: Vec<f64> = samples
         .iter()
         .flat_map(|sample| [sample.estimate.x, sample.estimate.y, sample.estimate.theta])
         .collect();
-    let wheels = samples.iter().flat_map(|sample| sample.wheels).collect();
+    let wheels: Vec<f64> = samples.iter().flat_map(|sample| sample.wheels).collect();
     let phases: Vec<u8> = samples.iter().map(|sample| sample.phase as u8).collect();
     let touching: Vec<bool> = samples.iter().map(|sample| sample.touching).collect();
     dict.set_item("times", Array1::from(times).into_pyarray(py))?;
-    dict.set_item("poses", rows(py, 3, poses))?;
-    dict.set_item("odometry", rows(py, 3, odometry))?;
-    dict.set_item("wheel_speeds", rows(py, 2, wheels))?;
+    dict.set_item("poses", array_2d(py, 3, samples.len(), poses))?;
+    dict.set_item("odometry", array_2d(py, 3, samples.len(), odometry))?;
+    dict.set_item("wheel_speeds", array_2d(py, 2, samples.len(), wheels))?;
     dict.set_item("phases", Array1::from(phases).into_pyarray(py))?;
     dict.set_item("touching", Array1::from(touching).into_pyarray(py))?;
 
