@@ -160,13 +160,14 @@ def variants() -> None:
     table = Table(title="variants")
     for column in ("variant", "aliases", "K_L / K_D", "walls and obstacles", "ECR"):
         table.add_column(column)
-    details = {
-        "PATHP": ("1 / 1", "one state", "no"),
-        "PATHP+D": ("1 / 1.5", "distinct", "no"),
-        "PATHP+D+S": ("1 / 1.5", "distinct", "yes"),
-    }
-    for name, aliases in _core.variant_aliases():
-        table.add_row(name, ", ".join(aliases), *details[name])
+    for row in _core.variant_table():
+        table.add_row(
+            row["name"],
+            ", ".join(row["aliases"]),
+            f"{row['lateral_cost']:g} / {row['diagonal_cost']:g}",
+            "one state" if row["merges_walls"] else "distinct",
+            "yes" if row["shades"] else "no",
+        )
     stdout.print(table)
 
 
@@ -579,8 +580,9 @@ def render_command(
         goal_point = _point(goal, "--goal") or data.goal
         if goal_point is None:
             raise BadInput(f"{data.source}: the map has no goal; pass --goal X,Y")
-        lateral = 1.0 if kl is None else kl
-        diagonal = (1.0 if variant_name == "PATHP" else 1.5) if kd is None else kd
+        costs = next(row for row in _core.variant_table() if row["name"] == variant_name)
+        lateral = costs["lateral_cost"] if kl is None else kl
+        diagonal = costs["diagonal_cost"] if kd is None else kd
         field = caplan.goal_distance(
             data.grid,
             goal_point,

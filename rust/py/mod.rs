@@ -509,12 +509,22 @@ fn variants() -> Vec<&'static str> {
     Variant::ALL.map(Variant::name).to_vec()
 }
 
-/// The aliases of each variant.
+/// Each variant's definition: `name`, `aliases`, `lateral_cost`, `diagonal_cost`,
+/// `shades` (runs ECR) and `merges_walls` (walls and obstacles one state).
 #[pyfunction]
-fn variant_aliases() -> Vec<(&'static str, Vec<&'static str>)> {
+fn variant_table(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
     Variant::ALL
         .iter()
-        .map(|variant| (variant.name(), variant.aliases().to_vec()))
+        .map(|variant| {
+            let row = PyDict::new(py);
+            row.set_item("name", variant.name())?;
+            row.set_item("aliases", variant.aliases().to_vec())?;
+            row.set_item("lateral_cost", variant.lateral_cost())?;
+            row.set_item("diagonal_cost", variant.diagonal_cost())?;
+            row.set_item("shades", variant.shades())?;
+            row.set_item("merges_walls", variant.merges_walls())?;
+            Ok(row)
+        })
         .collect()
 }
 
@@ -536,7 +546,7 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
     module.add_function(wrap_pyfunction!(py_border_walls, module)?)?;
     module.add_function(wrap_pyfunction!(variants, module)?)?;
-    module.add_function(wrap_pyfunction!(variant_aliases, module)?)?;
+    module.add_function(wrap_pyfunction!(variant_table, module)?)?;
     module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
     navigation::register(module)?;
     module.add_class::<PyPlanResult>()?;
