@@ -5,7 +5,7 @@ use crate::bits::Direction;
 use crate::error::Error;
 use crate::lattice::{Lattice, Point};
 use crate::metrics::{measure, Metrics};
-use crate::planner::{map_lattice, PlanOptions};
+use crate::planner::{map_lattice, PlanOptions, Variant};
 use crate::route::Route;
 use crate::rules::enlarge;
 use std::cmp::Ordering;
@@ -79,8 +79,12 @@ pub fn astar(
     goal: Point,
     options: &PlanOptions,
 ) -> Result<AStarPlan, Error> {
-    let lateral = options.lateral_cost.unwrap_or(1.0);
-    let diagonal = options.diagonal_cost.unwrap_or(1.5);
+    let lateral = options
+        .lateral_cost
+        .unwrap_or(Variant::PathpD.lateral_cost());
+    let diagonal = options
+        .diagonal_cost
+        .unwrap_or(Variant::PathpD.diagonal_cost());
     for (name, cost) in [("kl", lateral), ("kd", diagonal)] {
         if !(cost.is_finite() && cost > 0.0) {
             return Err(Error::InvalidParameter(format!(
@@ -164,7 +168,7 @@ pub fn astar(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::{plan, Variant};
+    use crate::planner::plan;
 
     #[test]
     fn astar_cost_equals_the_exact_goal_distance() {
