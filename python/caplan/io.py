@@ -504,13 +504,7 @@ def load_map(
             "(.png, .bmp, .pgm, …), a ROS .yaml, a Moving AI .map or an ASCII .txt"
         )
     height, width = data.grid.shape
-    if data.grid.size == 0:
-        raise InvalidMapError(f"{source}: the map is empty")
-    if data.grid.size > max_cells:
-        raise InvalidMapError(
-            f"{source}: {width} x {height} = {data.grid.size} cells is over the limit "
-            f"of {max_cells} (--max-cells)"
-        )
+    _check_size(source, width, height, max_cells)
     if walls == "border" and data.format != "palette" and data.format != "ascii":
         data = replace(data, grid=_core.border_walls(data.grid))
     return data
