@@ -545,7 +545,7 @@ def _load_image(source: str, unknown: str, tolerance: float, max_cells: int) -> 
     cell_size = _cell_size_of(image, source)
     if image.mode in ("1", "L", "LA", "I", "I;16", "I;16B", "F"):
         grid = _occupancy(
-            _grey_levels(image), source, negate=False, occupied=0.65, free=0.196,
+            _grey_levels(image), negate=False, occupied=0.65, free=0.196,
             unknown=unknown,
         )  # fmt: skip
         return MapData(grid, cell_size=cell_size, source=source, format="greyscale")
@@ -581,7 +581,7 @@ def _grey_levels(image: Image.Image) -> np.ndarray:
 
 
 def _occupancy(
-    levels: np.ndarray, source: str, *, negate: bool, occupied: float, free: float, unknown: str
+    levels: np.ndarray, *, negate: bool, occupied: float, free: float, unknown: str
 ) -> np.ndarray:
     """map_server's trinary rule: p = (255 - v) / 255 (v / 255 when negated);
     occupied above ``occupied``, free below ``free``, unknown between."""
@@ -753,9 +753,7 @@ def _load_ros(source: str, unknown: str, max_cells: int) -> MapData:
     else:
         # Scale mode keeps in-between occupancies as costs; this planner has no costs,
         # so they count as unknown, like trinary mode's.
-        grid = _occupancy(
-            levels, source, negate=negate, occupied=occupied, free=free, unknown=unknown
-        )
+        grid = _occupancy(levels, negate=negate, occupied=occupied, free=free, unknown=unknown)
     return MapData(
         grid,
         cell_size=resolution,
