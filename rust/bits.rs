@@ -196,9 +196,15 @@ pub fn pack_codes<const K: usize>(
             let mut low = [0u64; 3];
             let mut high = 0u64;
             for (group, bytes) in chunk.chunks(8).enumerate() {
-                let mut eight = [0u8; 8];
-                eight[..bytes.len()].copy_from_slice(bytes);
-                let packed = u64::from_le_bytes(eight);
+                // Eight bytes are one load; only a row's last group may be shorter.
+                let packed = match <[u8; 8]>::try_from(bytes) {
+                    Ok(eight) => u64::from_le_bytes(eight),
+                    Err(_) => {
+                        let mut eight = [0u8; 8];
+                        eight[..bytes.len()].copy_from_slice(bytes);
+                        u64::from_le_bytes(eight)
+                    }
+                };
                 let shift = 8 * group;
                 for (bit, plane_bits) in low.iter_mut().enumerate() {
                     *plane_bits |= byte_bits(packed >> bit & 0x0101_0101_0101_0101) << shift;
@@ -329,14 +335,15 @@ pub fn ring_words(plane: &BitPlane, y: usize, word: usize, fill: bool) -> [u64; 
 /// A wave front crosses a row word one cell per tick but a tile several, so kernels
 /// that visit the words a front touches do fewer visits on tiles. A border of empty
 /// tiles surrounds the lattice, so the eight neighbour tiles of every interior tile
-/// exist, and the stride between tile rows is a power of two, so a tile's coordinates
-/// come from its index by a shift and a mask. Cells past the lattice's last row or
-/// column are 0 like the padding bits of a [`BitPlane`].
+/// exist; indices count the border too, so arrays of per-tile data indexed like the
+/// tiles need no other numbering. Cells past the lattice's last row or column are 0
+/// like the padding bits of a [`BitPlane`].
 #[derive(Clone, PartialEq, Eq)]
 pub struct TilePlane {
     width: usize,
     height: usize,
-    stride_shift: u32,
+    /// Tiles in a row, the two border tiles included.
+    stride: usize,
     words: Vec<u64>,
 }
 
@@ -380,13 +387,13 @@ impl TilePlane {
     pub fn from_plane(plane: &BitPlane) -> TilePlane {
         let (width, height) = (plane.width(), plane.height());
         let tiles_x = width.div_ceil(8);
-        let stride_shift = (tiles_x + 2).next_power_of_two().trailing_zeros();
+        let stride = tiles_x + 2;
         let rows = height.div_ceil(8) + 2;
         let mut tiles = TilePlane {
             width,
             height,
-            stride_shift,
-            words: vec![0; rows << stride_shift],
+            stride,
+            words: vec![0; rows * stride],
         };
         for y in 0..height {
             let first = tiles.index(0, y / 8);
@@ -426,7 +433,7 @@ impl TilePlane {
     /// The index of tile `(tile_x, tile_y)`, counted from the lattice's first tile.
     #[inline]
     pub fn index(&self, tile_x: usize, tile_y: usize) -> usize {
-        ((tile_y + 1) << self.stride_shift) + tile_x + 1
+        (tile_y + 1) * self.stride + tile_x + 1
     }
 
     /// The tile index and bit of cell `(x, y)`.
@@ -438,11 +445,19 @@ impl TilePlane {
     /// The cell `(x, y)` of bit 0 of tile `index` (an interior tile).
     #[inline]
     pub fn origin(&self, index: usize) -> (usize, usize) {
-        let mask = (1usize << self.stride_shift) - 1;
-        (
-            ((index & mask) - 1) * 8,
-            ((index >> self.stride_shift) - 1) * 8,
-        )
+        ((index % self.stride - 1) * 8, (index / self.stride - 1) * 8)
+    }
+
+    /// Tiles in a row of the lattice, border tiles not counted.
+    #[inline]
+    pub fn tiles_per_row(&self) -> usize {
+        self.width.div_ceil(8)
+    }
+
+    /// Tiles in a column of the lattice, border tiles not counted.
+    #[inline]
+    pub fn tiles_per_column(&self) -> usize {
+        self.height.div_ceil(8)
     }
 
     /// The index of the tile at side `side` (a [`side`] constant) of interior tile `index`.
@@ -454,7 +469,7 @@ impl TilePlane {
     /// What to add to a tile's index for the tile at side `side` (a [`side`] constant).
     #[inline]
     pub fn offset(&self, side: usize) -> isize {
-        let stride = 1isize << self.stride_shift;
+        let stride = self.stride as isize;
         match side {
             side::N => -stride,
             side::S => stride,

@@ -13,6 +13,7 @@
 
 use crate::bits::{
     neighbour_word, spread_tile_diagonal, spread_tile_lateral, spread_word, Direction, TilePlane,
+    TileSpread,
 };
 use crate::error::Error;
 use crate::lattice::{BitPlane, Lattice, Point};
@@ -199,62 +200,59 @@ const MERGED: u8 = 1;
 /// `[diagonal(t + 1)]`.
 const PAIR: u8 = 2;
 
-/// Candidate cells of the ticks to come, per tile, and the tiles holding any.
-///
-/// Each tile has `SLOTS` words, tick `t` in slot `t % SLOTS`. The slots form groups of
-/// `BATCH` consecutive ticks, settled together; each group marks the tiles with
-/// candidates in any of its slots in a bit set of tiles (bit `tile % 64` of word
-/// `tile / 64`): marking twice is marking once, so no test decides whether to mark.
-struct Pending<const SLOTS: usize> {
-    tiles: Vec<TileState<SLOTS>>,
-    /// Per group, the marked tiles.
-    marked: Vec<Vec<u64>>,
-}
-
-/// A tile's cells still open to arrival and its candidates, side by side in memory:
-/// a step reads and writes both.
+/// A tile's cells still open to arrival and its candidates of the ticks to come (tick
+/// `t` in slot `t % SLOTS`). A step reads and writes both, so they share a cache line
+/// (with 7 slots they fill one).
 #[derive(Clone, Copy)]
+#[repr(C, align(64))]
 struct TileState<const SLOTS: usize> {
     open: u64,
     slots: [u64; SLOTS],
 }
 
-impl<const SLOTS: usize> Pending<SLOTS> {
-    fn new(open: &TilePlane, groups: usize) -> Self {
-        let tiles = open.words().len();
-        Pending {
-            tiles: open
-                .words()
-                .iter()
-                .map(|&open| TileState {
-                    open,
-                    slots: [0; SLOTS],
-                })
-                .collect(),
-            marked: vec![vec![0; tiles.div_ceil(64)]; groups],
+/// The tiles with candidates in one group of ticks, in the order they got them: a tile
+/// is in the list exactly while some slot of the group holds a candidate, so it joins
+/// when the group's slots go from empty to not, and settling empties them. The list has
+/// room for every tile and one more, so an append always writes and only counts the
+/// tile when it is new: no branch.
+#[derive(Default)]
+struct Worklist {
+    tiles: Vec<u32>,
+    len: usize,
+}
+
+impl Worklist {
+    fn with_room(tiles: usize) -> Self {
+        Worklist {
+            tiles: vec![0; tiles + 1],
+            len: 0,
         }
     }
 }
 
-/// Ors the still open cells of `bits[k]` into slot `first + k` of `tile`'s state
-/// `state`, and marks the tile in `marked` when that added any.
+/// Ors the still open cells of `bits[k]` into slot `first + k` of `state`, tile
+/// `tile`'s, and appends the tile to `list`, the worklist of the group of `BATCH` slots
+/// starting at `group_first`, when that added the group's first candidate.
 #[inline(always)]
-fn add<const SLOTS: usize, const WORDS: usize>(
+fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
     state: &mut TileState<SLOTS>,
+    group_first: usize,
     first: usize,
     bits: [u64; WORDS],
-    marked: &mut [u64],
+    list: &mut Worklist,
     tile: usize,
 ) {
+    let before = state.slots[group_first..group_first + BATCH]
+        .iter()
+        .fold(0, |any, &slot| any | slot);
     let mut added = 0;
     for (k, &word) in bits.iter().enumerate() {
         let word = word & state.open;
-        // `& (SLOTS - 1)`: SLOTS is a power of two, so the index is in range.
-        state.slots[(first + k) & (SLOTS - 1)] |= word;
+        state.slots[first + k] |= word;
         added |= word;
     }
-    // The tile's bit, set only when something was added (no branch).
-    marked[tile / 64] |= u64::from(added != 0) << (tile % 64);
+    list.tiles[list.len] = tile as u32;
+    list.len += usize::from((before == 0) & (added != 0));
 }
 
 /// The exact wave: tick `t` settles the cells whose cheapest cost is `t` units.
@@ -262,9 +260,9 @@ fn add<const SLOTS: usize, const WORDS: usize>(
 /// The wave runs on 8 × 8 tiles ([`TilePlane`]): a front crosses a tile in a handful of
 /// ticks, where it would cross a 64-cell row word one cell per tick. A tick takes the
 /// candidates of its slot, keeps those still open (their first arrival, so their exact
-/// cost), writes their GD, and spreads them to the ticks a lateral and a diagonal step
-/// later. No step is shorter than 2 ticks with 1 / 1.5 (2 and 3 ticks), so two ticks
-/// depend only on earlier ones and settle as one batch.
+/// cost), records their tick, and spreads them to the ticks a lateral and a diagonal
+/// step later. No step is shorter than 2 ticks with 1 / 1.5 (2 and 3 ticks), so two
+/// ticks depend only on earlier ones and settle as one batch.
 fn cost_wave(
     lattice: &Lattice,
     options: &DiffusionOptions,
@@ -278,22 +276,24 @@ fn cost_wave(
     let open = TilePlane::from_plane(&traversable);
     let permits = permits.as_ref();
     let ticks = (lateral_ticks as usize, diagonal_ticks as usize);
+    // Each ring of slots holds a batch and the longest step after it (see `wave`).
     match ticks {
-        (2, 3) => wave::<4, 2, PAIR>(open, permits, options, goal, ticks),
+        (2, 3) => wave::<6, 2, PAIR>(open, permits, options, goal, ticks),
         (lateral, diagonal) if lateral == diagonal => {
-            wave::<4, 1, MERGED>(open, permits, options, goal, ticks)
+            wave::<2, 1, MERGED>(open, permits, options, goal, ticks)
         }
-        (lateral, diagonal) if lateral.max(diagonal) <= 4 => {
-            wave::<4, 1, SINGLE>(open, permits, options, goal, ticks)
+        (lateral, diagonal) if lateral.max(diagonal) < 8 => {
+            wave::<8, 1, SINGLE>(open, permits, options, goal, ticks)
         }
-        _ => wave::<32, 1, SINGLE>(open, permits, options, goal, ticks),
+        _ => wave::<{ MAX_TICKS as usize + 1 }, 1, SINGLE>(open, permits, options, goal, ticks),
     }
 }
 
 /// The wave of [`cost_wave`] over the open cells `open`, `BATCH` ticks at a time with
-/// the `LAYOUT` of spreads, and a ring of `SLOTS` ticks (a power of two, at least the
-/// longest step and two groups); `permits` restrict the diagonal steps when corners may
-/// not be cut.
+/// the `LAYOUT` of spreads, and a ring of `SLOTS` ticks in groups of `BATCH`. The ring
+/// holds a batch and the ticks its steps reach, so spreads never land in the batch
+/// being settled, and a batch spreads as it settles. `permits` restrict the diagonal
+/// steps when corners may not be cut.
 fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     open: TilePlane,
     permits: Option<&[TilePlane; 4]>,
@@ -301,16 +301,37 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     goal: Point,
     (lateral_ticks, diagonal_ticks): (usize, usize),
 ) -> DistanceField {
+    debug_assert!(SLOTS % BATCH == 0);
+    debug_assert!(SLOTS >= BATCH + lateral_ticks.max(diagonal_ticks));
     let (width, height) = (open.width(), open.height());
-    let mut values = vec![f64::INFINITY; width * height];
-    let unit = options.lateral_cost / lateral_ticks as f64;
-    let mut pending = Pending::<SLOTS>::new(&open, SLOTS / BATCH);
+    let tile_count = open.words().len();
+    assert!(
+        u32::try_from(tile_count).is_ok(),
+        "a lattice of more than 2^32 tiles"
+    );
+    // The tick each cell settled at, 64 per tile, tile after tile: a tile's cells lie
+    // together, where rows of GD values would put them a row's length apart. Zeroed
+    // memory is what the allocator hands out without writing it; the final open cells
+    // tell which entries hold a tick.
+    let mut ticks = vec![0u32; tile_count * 64];
+    let mut tiles: Vec<TileState<SLOTS>> = open
+        .words()
+        .iter()
+        .map(|&open| TileState {
+            open,
+            slots: [0; SLOTS],
+        })
+        .collect();
+    let mut lists: Vec<Worklist> = (0..SLOTS / BATCH)
+        .map(|_| Worklist::with_room(tile_count))
+        .collect();
     let (goal_tile, goal_bit) = open.locate(goal.0, goal.1);
-    add(
-        &mut pending.tiles[goal_tile],
+    add::<SLOTS, BATCH, 1>(
+        &mut tiles[goal_tile],
+        0,
         0,
         [goal_bit],
-        &mut pending.marked[0],
+        &mut lists[0],
         goal_tile,
     );
     // The stop cell counts only if the wave can settle it at all.
@@ -319,82 +340,60 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         .filter(|&(x, y)| x < width && y < height)
         .map(|(x, y)| open.locate(x, y))
         .filter(|&(tile, bit)| open.words()[tile] & bit != 0);
-    // The first tick of the two groups a batch reaches, after the batch's first tick
-    // (MERGED reaches one; its second group, never added to, is any other).
+    // The first tick of the groups a batch reaches, after the batch's first tick
+    // (MERGED reaches one).
     let (near, far) = match LAYOUT {
         PAIR => (2, 4),
-        MERGED => (lateral_ticks, lateral_ticks + 1),
+        MERGED => (lateral_ticks, lateral_ticks),
         _ => (lateral_ticks, diagonal_ticks),
     };
     let offsets: [isize; 9] = std::array::from_fn(|side| open.offset(side));
-    let mut frontier: Vec<(usize, [u64; BATCH])> = Vec::new();
     let mut tick = 0usize;
     let mut last_tick = 0usize;
-    let mut quiet = 0usize;
     let mut stop_tick = None;
     loop {
-        // Settle the batch of ticks tick..tick + BATCH: the marked tiles, in index order.
-        let first_slot = tick & (SLOTS - 1);
+        let first_slot = tick % SLOTS;
         let group = first_slot / BATCH;
-        let mut latest = 0u64;
-        frontier.clear();
-        let mut marked = std::mem::take(&mut pending.marked[group]);
-        // Eight words (512 tiles) at a time: most of a large map has no mark.
-        for (chunk_index, chunk) in marked.chunks_mut(8).enumerate() {
-            if chunk.iter().fold(0, |any, &word| any | word) == 0 {
+        let (near_first, far_first) = ((tick + near) % SLOTS, (tick + far) % SLOTS);
+        let (near_group, far_group) = (near_first / BATCH, far_first / BATCH);
+        // The batch's worklist and those its spreads go to, out of `lists` while in use.
+        let current = std::mem::take(&mut lists[group]);
+        let mut reach = Reach {
+            near_first,
+            near_list: std::mem::take(&mut lists[near_group]),
+            far_first,
+            far_list: if far_group == near_group {
+                Worklist::default()
+            } else {
+                std::mem::take(&mut lists[far_group])
+            },
+        };
+        let (mut settled_any, mut settled_late) = (0u64, 0u64);
+        for &tile in &current.tiles[..current.len] {
+            let tile = tile as usize;
+            let state = &mut tiles[tile];
+            let mut still_open = state.open;
+            let arrived: [u64; BATCH] = std::array::from_fn(|k| {
+                let bits = std::mem::take(&mut state.slots[first_slot + k]) & still_open;
+                still_open &= !bits;
+                bits
+            });
+            state.open = still_open;
+            let any = arrived.iter().fold(0, |any, &bits| any | bits);
+            if any == 0 {
+                // Its candidates all settled earlier by other paths.
                 continue;
             }
-            for (offset, word) in chunk.iter_mut().enumerate() {
-                let index = chunk_index * 8 + offset;
-                let mut rest = std::mem::take(word);
-                while rest != 0 {
-                    // The lowest marked tile, then the mark cleared (`rest & (rest - 1)`).
-                    let tile = index * 64 + rest.trailing_zeros() as usize;
-                    rest &= rest - 1;
-                    let state = &mut pending.tiles[tile];
-                    let mut still_open = state.open;
-                    let arrived: [u64; BATCH] = std::array::from_fn(|k| {
-                        let slot = &mut state.slots[(first_slot + k) & (SLOTS - 1)];
-                        let bits = std::mem::take(slot) & still_open;
-                        still_open &= !bits;
-                        bits
-                    });
-                    state.open = still_open;
-                    if let Some((stop_tile, stop_bit)) = stop {
-                        if tile == stop_tile {
-                            if let Some(offset) =
-                                arrived.iter().position(|&bits| bits & stop_bit != 0)
-                            {
-                                stop_tick = Some(tick + offset);
-                            }
-                        }
-                    }
-                    if arrived.iter().any(|&bits| bits != 0) {
-                        latest |= arrived[BATCH - 1];
-                        write_tile(&open, &mut values, tile, arrived, tick as f64 * unit, unit);
-                        frontier.push((tile, arrived));
+            if let Some((stop_tile, stop_bit)) = stop {
+                if tile == stop_tile {
+                    if let Some(offset) = arrived.iter().position(|&bits| bits & stop_bit != 0) {
+                        stop_tick = Some(tick + offset);
                     }
                 }
             }
-        }
-        pending.marked[group] = marked;
-        if !frontier.is_empty() {
-            last_tick = tick + usize::from(latest != 0) * (BATCH - 1);
-        }
-        if let Some(settled_at) = stop_tick {
-            // The route needs nothing past the stop cell's tick.
-            last_tick = settled_at;
-            break;
-        }
-        // Spread the batch into the two groups it reaches.
-        let near_first = (tick + near) & (SLOTS - 1);
-        let far_first = (tick + far) & (SLOTS - 1);
-        let (near_group, far_group) = (near_first / BATCH, far_first / BATCH);
-        debug_assert!(near_group != far_group);
-        let mut near_marked = std::mem::take(&mut pending.marked[near_group]);
-        let mut far_marked = std::mem::take(&mut pending.marked[far_group]);
-        let mut spread_any = 0u64;
-        for &(tile, arrived) in &frontier {
+            settled_any |= any;
+            settled_late |= arrived[BATCH - 1];
+            record_ticks(&mut ticks, tile, arrived, tick);
             let lateral = arrived.map(spread_tile_lateral);
             let diagonal = arrived.map(|bits| {
                 spread_tile_diagonal(match permits {
@@ -402,102 +401,167 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                     Some(planes) => planes.each_ref().map(|plane| bits & plane.words()[tile]),
                 })
             });
-            let last = BATCH - 1;
-            let mut add_side = |side: usize| {
-                let target = tile.wrapping_add_signed(offsets[side]);
-                let words = &mut pending.tiles[target];
-                match LAYOUT {
-                    PAIR => {
-                        let bits = [lateral[0][side], lateral[last][side] | diagonal[0][side]];
-                        add(words, near_first, bits, &mut near_marked, target);
-                        let bits = [diagonal[last][side]];
-                        add(words, far_first, bits, &mut far_marked, target);
-                    }
-                    MERGED => {
-                        let bits = [lateral[0][side] | diagonal[0][side]];
-                        add(words, near_first, bits, &mut near_marked, target);
-                    }
-                    _ => {
-                        add(
-                            words,
-                            near_first,
-                            [lateral[0][side]],
-                            &mut near_marked,
-                            target,
-                        );
-                        add(
-                            words,
-                            far_first,
-                            [diagonal[0][side]],
-                            &mut far_marked,
-                            target,
-                        );
-                    }
-                }
+            // The own tile and the four edge tiles without a test (a front crossing a
+            // tile reaches about half of the edges, which no branch predicts); the
+            // corner tiles only when a corner cell stepped out.
+            let mut spread_side = |side: usize, offset: isize| {
+                let target = tile.wrapping_add_signed(offset);
+                let state = &mut tiles[target];
+                spread_to::<SLOTS, BATCH, LAYOUT>(
+                    state, target, side, &lateral, &diagonal, &mut reach,
+                );
             };
             // The own tile and the four edge tiles without a test (a front crossing a
             // tile reaches about half of the edges, which no branch predicts); the
             // corner tiles only when a corner cell stepped out.
-            for side in 0..5 {
-                add_side(side);
+            for (side, &offset) in offsets[..5].iter().enumerate() {
+                spread_side(side, offset);
             }
-            let any = arrived.iter().fold(0, |any, &bits| any | bits);
             if any & TILE_CORNERS != 0 {
-                for side in 5..9 {
-                    add_side(side);
+                for (side, &offset) in offsets[5..].iter().enumerate() {
+                    spread_side(5 + side, offset);
                 }
             }
-            spread_any |= any;
         }
-        pending.marked[near_group] = near_marked;
-        pending.marked[far_group] = far_marked;
-        // Nothing settled for as long as the longest step: nothing is under way.
-        if spread_any != 0 {
-            quiet = 0;
-        } else {
-            quiet += BATCH;
-            if quiet > lateral_ticks.max(diagonal_ticks) {
-                break;
-            }
+        let Reach {
+            near_list,
+            far_list,
+            ..
+        } = reach;
+        lists[group] = Worklist { len: 0, ..current };
+        lists[near_group] = near_list;
+        if far_group != near_group {
+            lists[far_group] = far_list;
+        }
+        if settled_any != 0 {
+            last_tick = tick + usize::from(settled_late != 0) * (BATCH - 1);
+        }
+        if let Some(settled_at) = stop_tick {
+            // The route needs nothing past the stop cell's tick.
+            last_tick = settled_at;
+            break;
+        }
+        if lists.iter().all(|list| list.len == 0) {
+            // No candidate anywhere: every reachable cell has its GD.
+            break;
         }
         tick += BATCH;
     }
+    let settled: Vec<u64> = open
+        .words()
+        .iter()
+        .zip(&tiles)
+        .map(|(&traversable, state)| traversable & !state.open)
+        .collect();
+    let unit = options.lateral_cost / lateral_ticks as f64;
     DistanceField {
         width,
         height,
-        values,
+        values: values_from_ticks(&open, &settled, &ticks, unit),
         steps: last_tick,
+    }
+}
+
+/// Where a batch's spreads go: the first slot and the worklist of the nearer and the
+/// farther group of ticks it reaches.
+struct Reach {
+    near_first: usize,
+    near_list: Worklist,
+    far_first: usize,
+    far_list: Worklist,
+}
+
+/// Adds the spreads `lateral[k]`, `diagonal[k]` of a batch's tick `k` that land on side
+/// `side` of their tile to `state`, the state of the tile `target` there.
+#[inline(always)]
+fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
+    state: &mut TileState<SLOTS>,
+    target: usize,
+    side: usize,
+    lateral: &[TileSpread; BATCH],
+    diagonal: &[TileSpread; BATCH],
+    reach: &mut Reach,
+) {
+    let last = BATCH - 1;
+    // Spreads start their groups: the nearer one at `near`, the farther at `far`.
+    let (near, far) = (reach.near_first, reach.far_first);
+    match LAYOUT {
+        PAIR => {
+            let bits = [lateral[0][side], lateral[last][side] | diagonal[0][side]];
+            add::<SLOTS, BATCH, 2>(state, near, near, bits, &mut reach.near_list, target);
+            let bits = [diagonal[last][side]];
+            add::<SLOTS, BATCH, 1>(state, far, far, bits, &mut reach.far_list, target);
+        }
+        MERGED => {
+            let bits = [lateral[0][side] | diagonal[0][side]];
+            add::<SLOTS, BATCH, 1>(state, near, near, bits, &mut reach.near_list, target);
+        }
+        _ => {
+            let bits = [lateral[0][side]];
+            add::<SLOTS, BATCH, 1>(state, near, near, bits, &mut reach.near_list, target);
+            let bits = [diagonal[0][side]];
+            add::<SLOTS, BATCH, 1>(state, far, far, bits, &mut reach.far_list, target);
+        }
     }
 }
 
 /// The four corner cells of a tile: only they step into the corner tiles.
 const TILE_CORNERS: u64 = 1 | 1 << 7 | 1 << 56 | 1 << 63;
 
-/// Writes the GD of the cells of tile `tile` settled by a batch: `arrived[k]` holds the
-/// cells of the batch's tick `k`, whose GD is `first_value + k * unit`.
+/// Records the ticks of the cells of tile `tile` settled by a batch: `arrived[k]`
+/// holds the cells of the batch's tick `first_tick + k`.
 #[inline]
-fn write_tile<const BATCH: usize>(
-    plane: &TilePlane,
-    values: &mut [f64],
+fn record_ticks<const BATCH: usize>(
+    ticks: &mut [u32],
     tile: usize,
     arrived: [u64; BATCH],
-    first_value: f64,
-    unit: f64,
+    first_tick: usize,
 ) {
-    let width = plane.width();
-    let (x, y) = plane.origin(tile);
-    let first = y * width + x;
+    let cells: &mut [u32; 64] = (&mut ticks[tile * 64..tile * 64 + 64])
+        .try_into()
+        .expect("a tile holds 64 cells");
     let later = if BATCH > 1 { arrived[BATCH - 1] } else { 0 };
-    // Indexed by whether the cell settled at the later tick: no branch.
-    let choices = [first_value, first_value + unit];
+    let first_tick = first_tick as u32;
     let mut rest = arrived.iter().fold(0, |all, &bits| all | bits);
     while rest != 0 {
-        // The lowest set bit: row bit / 8, column bit % 8 of the tile.
+        // The lowest set bit is the cell's bit in the tile; its tick is the later one
+        // when that bit is set in `later` (no branch).
         let bit = rest.trailing_zeros() as usize;
-        values[first + (bit >> 3) * width + (bit & 7)] = choices[(later >> bit & 1) as usize];
+        cells[bit] = first_tick + (later >> bit & 1) as u32;
         // Clear the lowest set bit.
         rest &= rest - 1;
     }
+}
+
+/// The row-major GD values from the tile-ordered `ticks`: `tick * unit` for the cells
+/// set in `settled` (both indexed like `plane`'s tiles), infinite for the others.
+fn values_from_ticks(plane: &TilePlane, settled: &[u64], ticks: &[u32], unit: f64) -> Vec<f64> {
+    let (width, height) = (plane.width(), plane.height());
+    let mut values = Vec::with_capacity(width * height);
+    for y in 0..height {
+        let (tile_y, row) = (y / 8, y % 8);
+        for tile_x in 0..plane.tiles_per_row() {
+            let tile = plane.index(tile_x, tile_y);
+            let first = tile * 64 + row * 8;
+            let cells: &[u32; 8] = ticks[first..first + 8].try_into().expect("8 cells");
+            // The tile's row of settled bits, one bit a column.
+            let bits = settled[tile] >> (8 * row);
+            let row_values: [f64; 8] = std::array::from_fn(|column| {
+                let value = f64::from(cells[column]) * unit;
+                if bits >> column & 1 != 0 {
+                    value
+                } else {
+                    f64::INFINITY
+                }
+            });
+            // Whole tile rows as one fixed-size copy; only the last tile may be narrower.
+            match width - 8 * tile_x {
+                8.. => values.extend_from_slice(&row_values),
+                columns => values.extend_from_slice(&row_values[..columns]),
+            }
+        }
+    }
+    values
 }
 
 /// Calls `write(cell)` with the row-major cell index of each set bit of word `index`.

@@ -256,8 +256,9 @@ impl Lattice {
                 cells: cells.len(),
             });
         }
-        // The maximum vectorises; the position is looked up only for the error.
-        if cells.iter().max() > Some(&7) {
+        // The maximum of the values (not of references) vectorises; the position is
+        // looked up only for the error.
+        if cells.iter().copied().max() > Some(7) {
             let index = cells.iter().position(|&code| code > 7).unwrap_or_default();
             return Err(Error::BadCellValue {
                 x: index % width,

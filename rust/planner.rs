@@ -190,8 +190,9 @@ pub fn map_lattice(
             cells: cells.len(),
         });
     }
-    // The maximum vectorises; the position is looked up only for the error.
-    if cells.iter().max() > Some(&2) {
+    // The maximum of the values (not of references) vectorises; the position is
+    // looked up only for the error.
+    if cells.iter().copied().max() > Some(2) {
         let index = cells.iter().position(|&cell| cell > 2).unwrap_or_default();
         return Err(Error::BadCellValue {
             x: index % width,
@@ -223,7 +224,9 @@ pub fn map_lattice(
             });
         }
     }
-    let mut lattice = Lattice::from_codes(width, height, cells)?;
+    // Codes 0..=2 only (checked above): two planes to pack, not all of SPEC §1's.
+    let mut lattice = Lattice::new(width, height);
+    [lattice.wall, lattice.obstacle] = crate::bits::pack_codes(cells, width, height, [1, 2]);
     // Start over goal when they coincide: the route is the one cell.
     lattice.set_goal(goal);
     lattice.set_start(start);

@@ -4,7 +4,7 @@
 use crate::reference::{self, Outside, FREE, GOAL, START, VIRTUAL_OBSTACLE, VIRTUAL_WALL};
 use crate::support::{
     case, codes_mismatch, config, costs_are_exact, diagonal_cost, field_mismatch, merged,
-    padding_clear, same_value, Case, Palette,
+    padding_clear, same_value, wave_ratio_cost, Case, Palette,
 };
 use caplan::{
     diffuse_goal_distance, enlarge, extract_route, measure, plan, shade_concave, DiffusionOptions,
@@ -341,6 +341,37 @@ proptest! {
         let mismatch = field_mismatch(field.values(), &expected, case.width, costs_are_exact(1.0, diagonal));
         prop_assert!(mismatch.is_none(), "K_D {diagonal}, corner cutting {corner_cutting}: {}", mismatch.unwrap_or_default());
         prop_assert!(padding_clear(&lattice));
+    }
+
+    /// Every other ratio K_D / K_L the exact wave takes (each ring of slots and layout
+    /// of spreads, with the lateral cost scaled too) equals the reference; stopped at
+    /// the start, GD(start) is still exact.
+    #[test]
+    fn wave_layouts_match_reference(
+        case in case(Palette::All, true),
+        diagonal in wave_ratio_cost(),
+        lateral in prop_oneof![Just(1.0), Just(0.7)],
+        corner_cutting in any::<bool>(),
+    ) {
+        let lattice = case.lattice();
+        let (width, height) = (case.width, case.height);
+        let options = DiffusionOptions {
+            lateral_cost: lateral,
+            diagonal_cost: diagonal * lateral,
+            ..options(diagonal, corner_cutting, false, None)
+        };
+        let field = diffuse_goal_distance(&lattice, &options).expect("the lattice has a goal");
+        let expected = reference::diffuse_exact(&case.codes, width, height, lateral, diagonal * lateral, corner_cutting);
+        let exact = costs_are_exact(lateral, diagonal * lateral);
+        let mismatch = field_mismatch(field.values(), &expected, width, exact);
+        prop_assert!(mismatch.is_none(), "K_L {lateral}, K_D {}, corner cutting {corner_cutting}: {}",
+            diagonal * lateral, mismatch.unwrap_or_default());
+        let start = case.start().expect("start placed");
+        let stopped = DiffusionOptions { stop_at: Some(start), ..options };
+        let field = diffuse_goal_distance(&lattice, &stopped).expect("the lattice has a goal");
+        let at_start = start.1 * width + start.0;
+        prop_assert!(same_value(field.values()[at_start], expected[at_start], exact),
+            "GD(start) {} expected {}", field.values()[at_start], expected[at_start]);
     }
 
     /// Literal diffusion equals the ring-by-ring reference, stopping at the start.

@@ -219,6 +219,20 @@ pub fn diagonal_cost() -> impl Strategy<Value = f64> {
     prop_oneof![Just(1.5), Just(1.0), Just(std::f64::consts::SQRT_2)]
 }
 
+/// K_D (with K_L 1) of each other layout of the exact wave: ticks (1, 2), (4, 5),
+/// (4, 3), (2, 5) on the ring of 8 slots, (16, 17) on the largest ring, and 1 / 1.5
+/// scaled (0.7 / 1.05) on the paired ticks.
+pub fn wave_ratio_cost() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(2.0),
+        Just(1.25),
+        Just(0.75),
+        Just(2.5),
+        Just(17.0 / 16.0),
+        Just(1.5)
+    ]
+}
+
 /// Whether GD values under these costs are exact multiples of 0.5 (compare exactly).
 pub fn costs_are_exact(lateral: f64, diagonal: f64) -> bool {
     (lateral * 2.0).fract() == 0.0 && (diagonal * 2.0).fract() == 0.0
