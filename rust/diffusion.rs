@@ -309,11 +309,10 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         u32::try_from(tile_count).is_ok(),
         "a lattice of more than 2^32 tiles"
     );
-    // The tick each cell settled at, 64 per tile, tile after tile: a tile's cells lie
-    // together, where rows of GD values would put them a row's length apart. Zeroed
-    // memory is what the allocator hands out without writing it; the final open cells
-    // tell which entries hold a tick.
-    let mut ticks = vec![0u32; tile_count * 64];
+    // The tick each cell settled at, plus one, 64 per tile, tile after tile: a tile's
+    // cells lie together, where rows of GD values would put them a row's length apart.
+    // Zeroed memory (no tick yet) is what the allocator hands out without writing it.
+    let mut ticks = vec![0i32; tile_count * 64];
     let mut tiles: Vec<TileState<SLOTS>> = open
         .words()
         .iter()
@@ -447,17 +446,11 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         }
         tick += BATCH;
     }
-    let settled: Vec<u64> = open
-        .words()
-        .iter()
-        .zip(&tiles)
-        .map(|(&traversable, state)| traversable & !state.open)
-        .collect();
     let unit = options.lateral_cost / lateral_ticks as f64;
     DistanceField {
         width,
         height,
-        values: values_from_ticks(&open, &settled, &ticks, unit),
+        values: values_from_ticks(&open, &ticks, unit),
         steps: last_tick,
     }
 }
@@ -509,46 +502,45 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 const TILE_CORNERS: u64 = 1 | 1 << 7 | 1 << 56 | 1 << 63;
 
 /// Records the ticks of the cells of tile `tile` settled by a batch: `arrived[k]`
-/// holds the cells of the batch's tick `first_tick + k`.
+/// holds the cells of the batch's tick `first_tick + k`. Each cell keeps its tick plus
+/// one, so 0 is a cell without a tick.
 #[inline]
 fn record_ticks<const BATCH: usize>(
-    ticks: &mut [u32],
+    ticks: &mut [i32],
     tile: usize,
     arrived: [u64; BATCH],
     first_tick: usize,
 ) {
-    let cells: &mut [u32; 64] = (&mut ticks[tile * 64..tile * 64 + 64])
+    let cells: &mut [i32; 64] = (&mut ticks[tile * 64..tile * 64 + 64])
         .try_into()
         .expect("a tile holds 64 cells");
     let later = if BATCH > 1 { arrived[BATCH - 1] } else { 0 };
-    let first_tick = first_tick as u32;
+    let stored = i32::try_from(first_tick + 1).expect("fewer than 2^31 ticks");
     let mut rest = arrived.iter().fold(0, |all, &bits| all | bits);
     while rest != 0 {
         // The lowest set bit is the cell's bit in the tile; its tick is the later one
         // when that bit is set in `later` (no branch).
         let bit = rest.trailing_zeros() as usize;
-        cells[bit] = first_tick + (later >> bit & 1) as u32;
+        cells[bit] = stored + (later >> bit & 1) as i32;
         // Clear the lowest set bit.
         rest &= rest - 1;
     }
 }
 
-/// The row-major GD values from the tile-ordered `ticks`: `tick * unit` for the cells
-/// set in `settled` (both indexed like `plane`'s tiles), infinite for the others.
-fn values_from_ticks(plane: &TilePlane, settled: &[u64], ticks: &[u32], unit: f64) -> Vec<f64> {
+/// The row-major GD values of the tile-ordered `ticks` (indexed like `plane`'s tiles,
+/// each tick plus one): `tick * unit`, infinite for cells without a tick.
+fn values_from_ticks(plane: &TilePlane, ticks: &[i32], unit: f64) -> Vec<f64> {
     let (width, height) = (plane.width(), plane.height());
     let mut values = Vec::with_capacity(width * height);
     for y in 0..height {
         let (tile_y, row) = (y / 8, y % 8);
         for tile_x in 0..plane.tiles_per_row() {
-            let tile = plane.index(tile_x, tile_y);
-            let first = tile * 64 + row * 8;
-            let cells: &[u32; 8] = ticks[first..first + 8].try_into().expect("8 cells");
-            // The tile's row of settled bits, one bit a column.
-            let bits = settled[tile] >> (8 * row);
+            let first = plane.index(tile_x, tile_y) * 64 + row * 8;
+            let cells: &[i32; 8] = ticks[first..first + 8].try_into().expect("8 cells");
+            // Signed ticks convert to floats in one instruction; no lane branches.
             let row_values: [f64; 8] = std::array::from_fn(|column| {
-                let value = f64::from(cells[column]) * unit;
-                if bits >> column & 1 != 0 {
+                let value = f64::from(cells[column] - 1) * unit;
+                if cells[column] != 0 {
                     value
                 } else {
                     f64::INFINITY
