@@ -196,23 +196,28 @@ const SINGLE: u8 = 0;
 /// One tick per batch, lateral and diagonal steps of the same length (1 / 1): one slot.
 const MERGED: u8 = 1;
 /// Two ticks `t`, `t + 1` per batch with steps of 2 and 3 ticks (1 / 1.5): the next
-/// batch's slots get `[lateral(t), lateral(t + 1) | diagonal(t)]`, the one after
-/// `[diagonal(t + 1)]`.
+/// batch's slots get `[lateral(t) | diagonal(t - 1), lateral(t + 1) | diagonal(t)]`.
+/// The diagonal steps of tick `t + 1` land two batches on; rather than a second set of
+/// adds to every side, the tile holds those cells back and steps them with its next
+/// batch, which lands them in the very next group.
 const PAIR: u8 = 2;
 
 /// A tile's cells still open to arrival and its candidates of the ticks to come (tick
-/// `t` in slot `t % SLOTS`). A step reads and writes both, so they share a cache line
-/// (with 7 slots they fill one).
+/// `t` in slot `t % SLOTS`); with PAIR, also the settled cells held back for a
+/// diagonal step, per group (`held[g]` steps when group `g` settles). A step reads and
+/// writes all of it, so it shares one cache line.
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
 struct TileState<const SLOTS: usize> {
     open: u64,
     slots: [u64; SLOTS],
+    held: [u64; 2],
 }
 
 /// The tiles with candidates in one group of ticks, in the order they got them: a tile
-/// is in the list exactly while some slot of the group holds a candidate, so it joins
-/// when the group's slots go from empty to not, and settling empties them. The list has
+/// is in the list exactly while some slot of the group holds a candidate (or it holds
+/// cells back for the group), so it joins when those go from empty to not, and
+/// settling empties them. The list has
 /// room for every tile and one more, so an append always writes and only counts the
 /// tile when it is new: no branch.
 #[derive(Default)]
@@ -232,19 +237,21 @@ impl Worklist {
 
 /// Ors the still open cells of `bits[k]` into slot `first + k` of `state`, tile
 /// `tile`'s, and appends the tile to `list`, the worklist of the group of `BATCH` slots
-/// starting at `group_first`, when that added the group's first candidate.
+/// starting at `group_first`, when that added the group's first candidate; `held` is
+/// what the tile holds back for that group.
 #[inline(always)]
 fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
     state: &mut TileState<SLOTS>,
     group_first: usize,
     first: usize,
     bits: [u64; WORDS],
+    held: u64,
     list: &mut Worklist,
     tile: usize,
 ) {
     let before = state.slots[group_first..group_first + BATCH]
         .iter()
-        .fold(0, |any, &slot| any | slot);
+        .fold(held, |any, &slot| any | slot);
     let mut added = 0;
     for (k, &word) in bits.iter().enumerate() {
         let word = word & state.open;
@@ -278,7 +285,7 @@ fn cost_wave(
     let ticks = (lateral_ticks as usize, diagonal_ticks as usize);
     // Each ring of slots holds a batch and the longest step after it (see `wave`).
     match ticks {
-        (2, 3) => wave::<6, 2, PAIR>(open, permits, options, goal, ticks),
+        (2, 3) => wave::<4, 2, PAIR>(open, permits, options, goal, ticks),
         (lateral, diagonal) if lateral == diagonal => {
             wave::<2, 1, MERGED>(open, permits, options, goal, ticks)
         }
@@ -302,7 +309,13 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     (lateral_ticks, diagonal_ticks): (usize, usize),
 ) -> DistanceField {
     debug_assert!(SLOTS % BATCH == 0);
-    debug_assert!(SLOTS >= BATCH + lateral_ticks.max(diagonal_ticks));
+    // PAIR's longest step is a lateral one: it holds the diagonal steps of late cells.
+    let longest = if LAYOUT == PAIR {
+        lateral_ticks
+    } else {
+        lateral_ticks.max(diagonal_ticks)
+    };
+    debug_assert!(SLOTS >= BATCH + longest);
     let (width, height) = (open.width(), open.height());
     let tile_count = open.words().len();
     assert!(
@@ -319,6 +332,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         .map(|&open| TileState {
             open,
             slots: [0; SLOTS],
+            held: [0; 2],
         })
         .collect();
     let mut lists: Vec<Worklist> = (0..SLOTS / BATCH)
@@ -330,6 +344,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         0,
         0,
         [goal_bit],
+        0,
         &mut lists[0],
         goal_tile,
     );
@@ -340,9 +355,9 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         .map(|(x, y)| open.locate(x, y))
         .filter(|&(tile, bit)| open.words()[tile] & bit != 0);
     // The first tick of the groups a batch reaches, after the batch's first tick
-    // (MERGED reaches one).
+    // (MERGED and PAIR reach one).
     let (near, far) = match LAYOUT {
-        PAIR => (2, 4),
+        PAIR => (2, 2),
         MERGED => (lateral_ticks, lateral_ticks),
         _ => (lateral_ticks, diagonal_ticks),
     };
@@ -359,6 +374,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         let current = std::mem::take(&mut lists[group]);
         let mut reach = Reach {
             near_first,
+            near_group,
             near_list: std::mem::take(&mut lists[near_group]),
             far_first,
             far_list: if far_group == near_group {
@@ -378,8 +394,13 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 bits
             });
             state.open = still_open;
+            let held = if LAYOUT == PAIR {
+                std::mem::take(&mut state.held[group])
+            } else {
+                0
+            };
             let any = arrived.iter().fold(0, |any, &bits| any | bits);
-            if any == 0 {
+            if any | held == 0 {
                 // Its candidates all settled earlier by other paths.
                 continue;
             }
@@ -394,15 +415,18 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             settled_late |= arrived[BATCH - 1];
             record_ticks(&mut ticks, tile, arrived, tick);
             let lateral = arrived.map(spread_tile_lateral);
-            let diagonal = arrived.map(|bits| {
+            // PAIR steps the held cells and the first tick's diagonally; the others
+            // step each tick's.
+            let mut diagonal_sources = arrived;
+            if LAYOUT == PAIR {
+                diagonal_sources = std::array::from_fn(|k| if k == 0 { held } else { arrived[0] });
+            }
+            let diagonal = diagonal_sources.map(|bits| {
                 spread_tile_diagonal(match permits {
                     None => [bits; 4],
                     Some(planes) => planes.each_ref().map(|plane| bits & plane.words()[tile]),
                 })
             });
-            // The own tile and the four edge tiles without a test (a front crossing a
-            // tile reaches about half of the edges, which no branch predicts); the
-            // corner tiles only when a corner cell stepped out.
             let mut spread_side = |side: usize, offset: isize| {
                 let target = tile.wrapping_add_signed(offset);
                 let state = &mut tiles[target];
@@ -416,10 +440,24 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             for (side, &offset) in offsets[..5].iter().enumerate() {
                 spread_side(side, offset);
             }
-            if any & TILE_CORNERS != 0 {
+            // Only diagonal steps reach the corner tiles.
+            let diagonal_any = diagonal_sources.iter().fold(0, |any, &bits| any | bits);
+            if diagonal_any & TILE_CORNERS != 0 {
                 for (side, &offset) in offsets[5..].iter().enumerate() {
                     spread_side(5 + side, offset);
                 }
+            }
+            if LAYOUT == PAIR {
+                // The second tick's cells wait for this tile's next batch to step
+                // diagonally; the tile stays in that batch's worklist meanwhile.
+                let late = arrived[BATCH - 1];
+                let state = &mut tiles[tile];
+                let before = state.slots[near_first] | state.slots[near_first + 1];
+                let before = before | state.held[near_group];
+                state.held[near_group] |= late;
+                let list = &mut reach.near_list;
+                list.tiles[list.len] = tile as u32;
+                list.len += usize::from((before == 0) & (late != 0));
             }
         }
         let Reach {
@@ -459,6 +497,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 /// farther group of ticks it reaches.
 struct Reach {
     near_first: usize,
+    near_group: usize,
     near_list: Worklist,
     far_first: usize,
     far_list: Worklist,
@@ -480,20 +519,23 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     let (near, far) = (reach.near_first, reach.far_first);
     match LAYOUT {
         PAIR => {
-            let bits = [lateral[0][side], lateral[last][side] | diagonal[0][side]];
-            add::<SLOTS, BATCH, 2>(state, near, near, bits, &mut reach.near_list, target);
-            let bits = [diagonal[last][side]];
-            add::<SLOTS, BATCH, 1>(state, far, far, bits, &mut reach.far_list, target);
+            // The diagonal steps are those of the held cells and of the first tick.
+            let bits = [
+                lateral[0][side] | diagonal[0][side],
+                lateral[last][side] | diagonal[last][side],
+            ];
+            let held = state.held[reach.near_group];
+            add::<SLOTS, BATCH, 2>(state, near, near, bits, held, &mut reach.near_list, target);
         }
         MERGED => {
             let bits = [lateral[0][side] | diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, near, bits, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 1>(state, near, near, bits, 0, &mut reach.near_list, target);
         }
         _ => {
             let bits = [lateral[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, near, bits, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 1>(state, near, near, bits, 0, &mut reach.near_list, target);
             let bits = [diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, far, far, bits, &mut reach.far_list, target);
+            add::<SLOTS, BATCH, 1>(state, far, far, bits, 0, &mut reach.far_list, target);
         }
     }
 }
