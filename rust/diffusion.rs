@@ -484,6 +484,8 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         }
         tick += BATCH;
     }
+    // The field's values are the largest buffer: the wave's own go first.
+    drop((tiles, lists));
     let unit = options.lateral_cost / lateral_ticks as f64;
     DistanceField {
         width,

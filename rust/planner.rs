@@ -224,9 +224,9 @@ pub fn map_lattice(
             });
         }
     }
-    // Codes 0..=2 only (checked above): two planes to pack, not all of SPEC §1's.
+    // Codes 0..=2 only (checked above): bit 0 marks the walls, bit 1 the obstacles.
     let mut lattice = Lattice::new(width, height);
-    [lattice.wall, lattice.obstacle] = crate::bits::pack_codes(cells, width, height, [1, 2]);
+    [lattice.wall, lattice.obstacle] = crate::bits::pack_low_bits(cells, width, height);
     // Start over goal when they coincide: the route is the one cell.
     lattice.set_goal(goal);
     lattice.set_start(start);

@@ -37,6 +37,12 @@ pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
     let height = lattice.height();
     let outside_is_obstacle = lattice.outside() == CellState::Obstacle;
     let outside_is_wall = lattice.outside() == CellState::Wall;
+    // The word index and bit of the start and the goal.
+    let endpoints: Vec<(usize, u64)> = [lattice.start(), lattice.goal()]
+        .into_iter()
+        .flatten()
+        .map(|(x, y)| (y * words_per_row + x / 64, 1u64 << (x % 64)))
+        .collect();
     let mut new_obstacles = vec![0u64; words_per_row * height];
     let mut new_walls = vec![0u64; words_per_row * height];
     for _ in 0..steps {
@@ -50,27 +56,27 @@ pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
         // cell) give "some neighbour is obstacle-like / wall-like" on the free cells.
         let near_obstacles = dilate(&obstacle_like, outside_is_obstacle);
         let near_walls = dilate(&wall_like, outside_is_wall);
-        let mut changed = 0usize;
         for y in 0..height {
             for word in 0..words_per_row {
                 let index = y * words_per_row + word;
-                let free = !lattice.blocked_word(index)
-                    & !lattice.endpoint_word(y, word)
-                    & lattice.wall.valid_mask(word);
-                if free == 0 {
-                    new_obstacles[index] = 0;
-                    new_walls[index] = 0;
-                    continue;
-                }
+                let free = !lattice.blocked_word(index) & lattice.wall.valid_mask(word);
                 let near_obstacle = near_obstacles.words()[index];
                 let near_wall = near_walls.words()[index];
                 // OE has priority: WE only where no obstacle is adjacent.
                 new_obstacles[index] = free & near_obstacle;
                 new_walls[index] = free & !near_obstacle & near_wall;
-                changed += (new_obstacles[index] | new_walls[index]).count_ones() as usize;
             }
         }
-        if changed == 0 {
+        // The start and goal are never covered.
+        for &(index, bit) in &endpoints {
+            new_obstacles[index] &= !bit;
+            new_walls[index] &= !bit;
+        }
+        let changed = new_obstacles
+            .iter()
+            .zip(&new_walls)
+            .any(|(obstacles, walls)| obstacles | walls != 0);
+        if !changed {
             break;
         }
         stats.steps += 1;
