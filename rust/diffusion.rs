@@ -249,13 +249,13 @@ fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
     list: &mut Worklist,
     tile: usize,
 ) {
-    let before = state.slots[group_first..group_first + BATCH]
-        .iter()
-        .fold(held, |any, &slot| any | slot);
+    // Slot indices are taken modulo the ring: for the power-of-two rings that is a
+    // mask, and the index needs no bounds check.
+    let before = (0..BATCH).fold(held, |any, k| any | state.slots[(group_first + k) % SLOTS]);
     let mut added = 0;
     for (k, &word) in bits.iter().enumerate() {
         let word = word & state.open;
-        state.slots[first + k] |= word;
+        state.slots[(first + k) % SLOTS] |= word;
         added |= word;
     }
     list.tiles[list.len] = tile as u32;
@@ -389,7 +389,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             let state = &mut tiles[tile];
             let mut still_open = state.open;
             let arrived: [u64; BATCH] = std::array::from_fn(|k| {
-                let bits = std::mem::take(&mut state.slots[first_slot + k]) & still_open;
+                let bits = std::mem::take(&mut state.slots[(first_slot + k) % SLOTS]) & still_open;
                 still_open &= !bits;
                 bits
             });
@@ -452,7 +452,8 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 // diagonally; the tile stays in that batch's worklist meanwhile.
                 let late = arrived[BATCH - 1];
                 let state = &mut tiles[tile];
-                let before = state.slots[near_first] | state.slots[near_first + 1];
+                let before =
+                    state.slots[near_first % SLOTS] | state.slots[(near_first + 1) % SLOTS];
                 let before = before | state.held[near_group];
                 state.held[near_group] |= late;
                 let list = &mut reach.near_list;
