@@ -217,9 +217,9 @@ struct TileState<const SLOTS: usize> {
 /// The tiles with candidates in one group of ticks, in the order they got them: a tile
 /// is in the list exactly while some slot of the group holds a candidate (or it holds
 /// cells back for the group), so it joins when those go from empty to not, and
-/// settling empties them. The list has
-/// room for every tile and one more, so an append always writes and only counts the
-/// tile when it is new: no branch.
+/// settling empties them. The list has room for every tile and one more, so an append
+/// always writes and only counts the tile when it is new: no branch. Settling a batch
+/// walks its list, so the work follows the front, never the whole lattice.
 #[derive(Default)]
 struct Worklist {
     tiles: Vec<u32>,
@@ -322,9 +322,9 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         u32::try_from(tile_count).is_ok(),
         "a lattice of more than 2^32 tiles"
     );
-    // The tick each cell settled at, plus one, 64 per tile, tile after tile: a tile's
-    // cells lie together, where rows of GD values would put them a row's length apart.
-    // Zeroed memory (no tick yet) is what the allocator hands out without writing it.
+    // The tick each cell settled at, plus one (0: none yet), 64 per tile, tile after
+    // tile: a tile's cells lie together, where rows of GD values would put them a row's
+    // length apart, and the field is written out row by row once at the end.
     let mut ticks = vec![0i32; tile_count * 64];
     let mut tiles: Vec<TileState<SLOTS>> = open
         .words()
