@@ -138,15 +138,80 @@ pub fn diffuse_goal_distance(
     Ok(
         match tick_ratio(options.lateral_cost, options.diagonal_cost) {
             Some((lateral_ticks, diagonal_ticks)) => {
-                cost_wave(lattice, options, goal, lateral_ticks, diagonal_ticks)
+                cost_wave(lattice, options, goal, lateral_ticks, diagonal_ticks, None)
             }
             None => dijkstra(lattice, options, goal),
         },
     )
 }
 
+/// [`diffuse_goal_distance`] with `options.stop_at` set, leaving out what no path to
+/// it within `bound` can use: the cells whose GD plus the octile estimate of their cost
+/// to `stop_at` exceeds `bound`, A*'s pruning. Every cell within the bound keeps its
+/// exact GD; the others are infinite or above their GD. `None` when the costs take
+/// Dijkstra or the literal rings, or without `stop_at`: only the exact wave prunes.
+///
+/// # Errors
+/// Those of [`diffuse_goal_distance`].
+///
+/// ```
+/// use caplan::diffusion::diffuse_goal_distance_within;
+/// use caplan::{DiffusionOptions, Lattice};
+/// let lattice = Lattice::from_ascii(&format!("G{}S", ".".repeat(30))).unwrap();
+/// let options = DiffusionOptions { stop_at: Some((31, 0)), ..Default::default() };
+/// let field = diffuse_goal_distance_within(&lattice, &options, 31.0).unwrap().unwrap();
+/// assert_eq!(field.get(31, 0), 31.0);
+/// ```
+pub fn diffuse_goal_distance_within(
+    lattice: &Lattice,
+    options: &DiffusionOptions,
+    bound: f64,
+) -> Result<Option<DistanceField>, Error> {
+    options.validate()?;
+    let goal = lattice
+        .goal()
+        .ok_or_else(|| Error::InvalidParameter("the lattice has no goal".into()))?;
+    let ticks = tick_ratio(options.lateral_cost, options.diagonal_cost);
+    Ok(match (ticks, options.stop_at, options.literal) {
+        (Some((lateral, diagonal)), Some(stop), false) => {
+            let unit = options.lateral_cost / lateral as f64;
+            // The largest whole tick within the bound (nudged up past rounding).
+            let limit = (bound / unit + 1e-9).floor().max(0.0) as usize;
+            let prune = Prune {
+                stop,
+                limit,
+                ticks: (lateral, diagonal),
+            };
+            Some(cost_wave(
+                lattice,
+                options,
+                goal,
+                lateral,
+                diagonal,
+                Some(prune),
+            ))
+        }
+        _ => None,
+    })
+}
+
+/// The pruning of a bounded wave: ticks past `limit` cannot count for `stop`.
+struct Prune {
+    stop: Point,
+    limit: usize,
+    ticks: (u64, u64),
+}
+
+/// The octile estimate, in ticks of `lateral` and `diagonal`, of the cost of going
+/// `dx` columns and `dy` rows: never above the true cost, and it falls by no more than
+/// a step's ticks per step (consistent), so A*'s pruning keeps every cheapest path.
+pub(crate) fn octile_ticks(dx: usize, dy: usize, (lateral, diagonal): (u64, u64)) -> u64 {
+    let (low, high) = (dx.min(dy) as u64, dx.max(dy) as u64);
+    lateral * (high - low) + diagonal.min(2 * lateral) * low
+}
+
 /// Integer ticks `(lateral, diagonal)` with the ratio K_D/K_L, if a small one exists.
-fn tick_ratio(lateral_cost: f64, diagonal_cost: f64) -> Option<(u64, u64)> {
+pub(crate) fn tick_ratio(lateral_cost: f64, diagonal_cost: f64) -> Option<(u64, u64)> {
     let ratio = diagonal_cost / lateral_cost;
     (1..=MAX_TICKS).find_map(|lateral| {
         let diagonal = (ratio * lateral as f64).round();
@@ -276,6 +341,7 @@ fn cost_wave(
     goal: Point,
     lateral_ticks: u64,
     diagonal_ticks: u64,
+    prune: Option<Prune>,
 ) -> DistanceField {
     let traversable = lattice.traversable();
     let permits = diagonal_permits(lattice, &traversable, options.corner_cutting)
@@ -285,14 +351,16 @@ fn cost_wave(
     let ticks = (lateral_ticks as usize, diagonal_ticks as usize);
     // Each ring of slots holds a batch and the longest step after it (see `wave`).
     match ticks {
-        (2, 3) => wave::<4, 2, PAIR>(open, permits, options, goal, ticks),
+        (2, 3) => wave::<4, 2, PAIR>(open, permits, options, goal, ticks, prune),
         (lateral, diagonal) if lateral == diagonal => {
-            wave::<2, 1, MERGED>(open, permits, options, goal, ticks)
+            wave::<2, 1, MERGED>(open, permits, options, goal, ticks, prune)
         }
         (lateral, diagonal) if lateral.max(diagonal) < 8 => {
-            wave::<8, 1, SINGLE>(open, permits, options, goal, ticks)
+            wave::<8, 1, SINGLE>(open, permits, options, goal, ticks, prune)
         }
-        _ => wave::<{ MAX_TICKS as usize + 1 }, 1, SINGLE>(open, permits, options, goal, ticks),
+        _ => wave::<{ MAX_TICKS as usize + 1 }, 1, SINGLE>(
+            open, permits, options, goal, ticks, prune,
+        ),
     }
 }
 
@@ -307,6 +375,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     options: &DiffusionOptions,
     goal: Point,
     (lateral_ticks, diagonal_ticks): (usize, usize),
+    prune: Option<Prune>,
 ) -> DistanceField {
     debug_assert!(SLOTS % BATCH == 0);
     // PAIR's longest step is a lateral one: it holds the diagonal steps of late cells.
@@ -335,6 +404,24 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             held: [0; 2],
         })
         .collect();
+    // Bounded: per tile, the lowest estimate of any of its cells' cost to the stop
+    // cell; a batch at tick t settles nothing in a tile past `limit - estimate`.
+    let pruning = prune.map(|prune| {
+        let (sx, sy) = prune.stop;
+        let lowest: Vec<usize> = (0..tile_count)
+            .map(|tile| {
+                if open.words()[tile] == 0 {
+                    return 0;
+                }
+                let (x, y) = open.origin(tile);
+                // Columns and rows from the stop cell to the tile's nearest cell.
+                let dx = x.saturating_sub(sx).max(sx.saturating_sub(x + 7));
+                let dy = y.saturating_sub(sy).max(sy.saturating_sub(y + 7));
+                octile_ticks(dx, dy, prune.ticks) as usize
+            })
+            .collect();
+        (prune.limit, lowest)
+    });
     let mut lists: Vec<Worklist> = (0..SLOTS / BATCH)
         .map(|_| Worklist::with_room(tile_count))
         .collect();
@@ -388,11 +475,19 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             let tile = tile as usize;
             let state = &mut tiles[tile];
             let mut still_open = state.open;
-            let arrived: [u64; BATCH] = std::array::from_fn(|k| {
+            let mut arrived: [u64; BATCH] = std::array::from_fn(|k| {
                 let bits = std::mem::take(&mut state.slots[(first_slot + k) % SLOTS]) & still_open;
                 still_open &= !bits;
                 bits
             });
+            if let Some((limit, lowest)) = &pruning {
+                if tick + lowest[tile] > *limit {
+                    // Past the bound: the candidates go unsettled (held cells, settled
+                    // within it, still step).
+                    arrived = [0; BATCH];
+                    still_open = state.open;
+                }
+            }
             state.open = still_open;
             let held = if LAYOUT == PAIR {
                 std::mem::take(&mut state.held[group])

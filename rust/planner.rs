@@ -1,6 +1,10 @@
 //! The variants of the model (SPEC §6) and the pipeline that chains the phases.
 
-use crate::diffusion::{diffuse_goal_distance, DiffusionOptions, DistanceField};
+use crate::bits::Direction;
+use crate::diffusion::{
+    diffuse_goal_distance, diffuse_goal_distance_within, octile_ticks, tick_ratio,
+    DiffusionOptions, DistanceField,
+};
 use crate::error::Error;
 use crate::lattice::{CellState, Lattice, Point};
 use crate::metrics::{measure, Metrics};
@@ -98,8 +102,10 @@ pub struct PlanOptions {
     pub literal: bool,
     /// Metres per cell, for `Metrics::length` (1 gives lengths in cells).
     pub cell_size: f64,
-    /// Exact mode: stop the diffusion once the start has its GD (the route needs no more;
-    /// the field then holds only the cells settled by then).
+    /// Exact mode: only what the route needs. The diffusion stops once the start has its
+    /// GD and first tries A*-like bounds around the start; the route and metrics
+    /// are the same, the field holds the exact GD of the cells it reached and infinity
+    /// or more than their GD elsewhere.
     pub stop_at_start: bool,
 }
 
@@ -285,13 +291,13 @@ pub fn plan(
     timings.shade = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
-    let mut field = diffuse_goal_distance(&lattice, &diffusion)?;
+    let (mut field, mut route, mut route_seconds) = field_and_route(&lattice, &diffusion, start)?;
     let mut shading_dropped = false;
     if let Some(unshaded) = unshaded {
         if !field.get(start.0, start.1).is_finite() && stats.shaded_cells > 0 {
-            let fallback = diffuse_goal_distance(&unshaded, &diffusion)?;
-            if fallback.get(start.0, start.1).is_finite() {
-                field = fallback;
+            let fallback = field_and_route(&unshaded, &diffusion, start)?;
+            if fallback.0.get(start.0, start.1).is_finite() {
+                (field, route, route_seconds) = fallback;
                 lattice = unshaded;
                 shading_dropped = true;
                 stats.shaded_cells = 0;
@@ -299,10 +305,9 @@ pub fn plan(
         }
     }
     stats.diffuse_steps = field.steps;
-    timings.diffuse = clock.elapsed().as_secs_f64();
+    timings.diffuse = clock.elapsed().as_secs_f64() - route_seconds;
 
     let clock = Instant::now();
-    let route = extract_route(&lattice, &field, &diffusion);
     let metrics = route.as_ref().map(|route| {
         measure(
             route,
@@ -312,7 +317,7 @@ pub fn plan(
         )
     });
     stats.route_steps = metrics.map_or(0, |metrics| metrics.moves);
-    timings.route = clock.elapsed().as_secs_f64();
+    timings.route = route_seconds + clock.elapsed().as_secs_f64();
 
     Ok(Plan {
         variant,
@@ -323,6 +328,114 @@ pub fn plan(
         shading_dropped,
         stats,
         timings,
+    })
+}
+
+/// Bounds tried, in turn, by a diffusion that stops at the start: the start-goal octile
+/// estimate times one plus each of these. A* settles only the cells whose cost plus the
+/// estimate stays within the route's cost; the bounded wave does the same once a bound
+/// holds the route, and the whole field decides when none does.
+const BOUND_EXCESS: [f64; 3] = [0.05, 0.15, 0.4];
+
+/// The field and the route on `lattice` from `start`, and the seconds spent extracting
+/// routes. A diffusion that stops at the start tries the bounds of [`BOUND_EXCESS`]
+/// first and keeps the first whose route provably is the whole field's.
+fn field_and_route(
+    lattice: &Lattice,
+    diffusion: &DiffusionOptions,
+    start: Point,
+) -> Result<(DistanceField, Option<Route>, f64), Error> {
+    let mut route_seconds = 0.0;
+    let mut extract = |field: &DistanceField| {
+        let clock = Instant::now();
+        let route = extract_route(lattice, field, diffusion);
+        route_seconds += clock.elapsed().as_secs_f64();
+        route
+    };
+    if let (Some(ticks), Some(goal)) = (bounded_ticks(diffusion), lattice.goal()) {
+        let unit = diffusion.lateral_cost / ticks.0 as f64;
+        let estimate = octile_ticks(start.0.abs_diff(goal.0), start.1.abs_diff(goal.1), ticks);
+        // A step's worth of slack, so that the cheapest paths' neighbours fit too.
+        let slack = 2 * ticks.0.max(ticks.1);
+        for excess in BOUND_EXCESS {
+            let bound = (estimate as f64 * (1.0 + excess)).ceil() as u64 + slack;
+            let Some(field) =
+                diffuse_goal_distance_within(lattice, diffusion, bound as f64 * unit)?
+            else {
+                break;
+            };
+            if !field.get(start.0, start.1).is_finite() {
+                // The start lies beyond this bound.
+                continue;
+            }
+            let route = extract(&field);
+            let holds = route.as_ref().is_some_and(|route| {
+                route_holds_within(lattice, &field, route, start, (bound, ticks, unit))
+            });
+            if holds {
+                return Ok((field, route, route_seconds));
+            }
+            // The route touches cells past the bound: only the whole field decides.
+            break;
+        }
+    }
+    let field = diffuse_goal_distance(lattice, diffusion)?;
+    let route = extract(&field);
+    Ok((field, route, route_seconds))
+}
+
+/// The wave ticks of a diffusion that stops at the start, if it can be bounded.
+fn bounded_ticks(diffusion: &DiffusionOptions) -> Option<(u64, u64)> {
+    let exact = diffusion.stop_at.is_some() && !diffusion.literal;
+    exact
+        .then(|| tick_ratio(diffusion.lateral_cost, diffusion.diagonal_cost))
+        .flatten()
+}
+
+/// Whether `route`, extracted from a field bounded by `bound` ticks around `start`, is
+/// the route of the whole field. Cells whose tick plus estimate is within the bound
+/// hold their exact GD; any other cell costs more than the bound minus its estimate.
+/// So the route is the same when its cells are within the bound and each neighbour of
+/// a route cell is within it or costs more than that cell: no route rule picks it.
+fn route_holds_within(
+    lattice: &Lattice,
+    field: &DistanceField,
+    route: &Route,
+    start: Point,
+    (bound, ticks, unit): (u64, (u64, u64), f64),
+) -> bool {
+    let estimate = |(x, y): Point| octile_ticks(x.abs_diff(start.0), y.abs_diff(start.1), ticks);
+    // The cell's tick, if the field holds one within the bound.
+    let within = |(x, y): Point| {
+        let value = field.get(x, y);
+        let tick = (value / unit).round() as u64;
+        (value.is_finite() && tick + estimate((x, y)) <= bound).then_some(tick)
+    };
+    let traversable = |(x, y): Point| {
+        matches!(
+            lattice.state(x, y),
+            CellState::Free | CellState::Start | CellState::Goal
+        )
+    };
+    let last = route.cells.len().saturating_sub(1);
+    route.cells.iter().enumerate().all(|(index, &cell)| {
+        let Some(tick) = within(cell) else {
+            return false;
+        };
+        // The goal chooses nothing.
+        index == last
+            || Direction::RING.iter().all(|dir| {
+                let (dx, dy) = dir.offset();
+                let neighbour = (
+                    cell.0.wrapping_add_signed(dx),
+                    cell.1.wrapping_add_signed(dy),
+                );
+                let inside = neighbour.0 < lattice.width() && neighbour.1 < lattice.height();
+                !inside
+                    || !traversable(neighbour)
+                    || within(neighbour).is_some()
+                    || bound >= estimate(neighbour) + tick
+            })
     })
 }
 

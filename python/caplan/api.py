@@ -143,8 +143,11 @@ def plan(
     cell_size
         Metres per cell; ``metrics.length`` is then in metres (in cells when ``None``).
     stop_at_start
-        Exact mode: stop the diffusion once the start has its GD. The route is the same;
-        ``goal_distance`` then holds only the cells settled by then.
+        Exact mode: only what the route needs. The diffusion stops once the start has
+        its GD, and with costs of a small integer ratio (the variants' own) it first
+        tries A*-like bounds, leaving out the cells no route within the bound can use.
+        The route and metrics are the same; ``goal_distance`` then holds the exact GD of
+        the cells it reached, and ``inf`` or more than their GD elsewhere.
 
     Returns
     -------

@@ -495,15 +495,27 @@ proptest! {
         check_plan(&case, start, goal, Variant::PathpDS, &options)?;
     }
 
-    /// Stopping the exact diffusion at the start changes neither route nor metrics.
+    /// Stopping the exact diffusion at the start (and so bounding it, A*-like) changes
+    /// neither route nor metrics, with the variants' costs and the other wave layouts.
     #[test]
     fn plan_stopped_at_start_keeps_the_route(
         (case, start, goal) in map_with_endpoints(),
         variant in variant(),
         inflate in 0usize..=2,
         corner_cutting in any::<bool>(),
+        diagonal_override in prop_oneof![3 => Just(None), 1 => wave_ratio_cost().prop_map(Some)],
     ) {
         let full = PlanOptions { inflate, corner_cutting, ..PlanOptions::default() };
+        if diagonal_override.is_some() {
+            let full = PlanOptions { lateral_cost: Some(1.0), diagonal_cost: diagonal_override, ..full };
+            let stopped = PlanOptions { stop_at_start: true, ..full };
+            let map = case.map();
+            let expected = plan(case.width, case.height, &map, start, goal, variant, &full).expect("valid endpoints");
+            let result = plan(case.width, case.height, &map, start, goal, variant, &stopped).expect("valid endpoints");
+            prop_assert_eq!(result.route.map(|route| route.cells), expected.route.map(|route| route.cells));
+            prop_assert_eq!(result.metrics.map(|m| (m.moves, m.distance, m.cost)), expected.metrics.map(|m| (m.moves, m.distance, m.cost)));
+            return Ok(());
+        }
         let stopped = PlanOptions { stop_at_start: true, ..full };
         let map = case.map();
         let expected = plan(case.width, case.height, &map, start, goal, variant, &full).expect("valid endpoints");
