@@ -332,10 +332,11 @@ pub fn plan(
 }
 
 /// Bounds tried, in turn, by a diffusion that stops at the start: the start-goal octile
-/// estimate times one plus each of these. A* settles only the cells whose cost plus the
-/// estimate stays within the route's cost; the bounded wave does the same once a bound
-/// holds the route, and the whole field decides when none does.
-const BOUND_EXCESS: [f64; 3] = [0.05, 0.15, 0.4];
+/// estimate times one plus each of these (the excess triples). A* settles only the
+/// cells whose cost plus the estimate stays within the route's cost; the bounded wave
+/// does the same once a bound holds the route, and the whole field decides when none
+/// does. A bound that falls short costs its wave for nothing.
+const BOUND_EXCESS: [f64; 3] = [0.04, 0.12, 0.36];
 
 /// The field and the route on `lattice` from `start`, and the seconds spent extracting
 /// routes. A diffusion that stops at the start tries the bounds of [`BOUND_EXCESS`]

@@ -67,7 +67,7 @@ PEER_MODULES = {
 TASKS = ("field", "route", "ecr", "paper")
 TASK_TITLES = {
     "field": "1. goal-distance field (exact, K_L 1, K_D 1.5, every reachable cell)",
-    "route": "2. one route, opposite corners (caplan: PATHP+D, inflate 1, early stop)",
+    "route": "2. one route, opposite corners (caplan: PATHP+D, inflate 1, stop_at_start)",
     "ecr": "3. PATHP+D+S pipeline (what ECR costs)",
     "paper": "4. the paper's workload (50 pairs x 3 variants, 100 x 100)",
 }
@@ -597,8 +597,8 @@ def field_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = 
 
 def route_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = True) -> list[Row]:
     """Task 2: one route between opposite corners. caplan runs its whole PATHP+D
-    pipeline (the map's enlargement steps, diffusion stopped at the start, route,
-    metrics); the peers plan on the map without enlargement."""
+    pipeline (the map's enlargement steps, diffusion bounded and stopped at the start,
+    route, metrics); the peers plan on the map without enlargement."""
     grid, start, target, inflate = bench.grid, bench.start, bench.target, bench.inflate
     free = grid == FREE
 
