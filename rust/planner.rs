@@ -291,11 +291,12 @@ pub fn plan(
     timings.shade = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
-    let (mut field, mut route, mut route_seconds) = field_and_route(&lattice, &diffusion, start)?;
+    let (mut field, mut route, mut route_seconds) =
+        field_and_route(&lattice, &diffusion, start, BOUNDED_FROM_CELLS)?;
     let mut shading_dropped = false;
     if let Some(unshaded) = unshaded {
         if !field.get(start.0, start.1).is_finite() && stats.shaded_cells > 0 {
-            let fallback = field_and_route(&unshaded, &diffusion, start)?;
+            let fallback = field_and_route(&unshaded, &diffusion, start, BOUNDED_FROM_CELLS)?;
             if fallback.0.get(start.0, start.1).is_finite() {
                 (field, route, route_seconds) = fallback;
                 lattice = unshaded;
@@ -338,13 +339,20 @@ pub fn plan(
 /// does. A bound that falls short costs its wave for nothing.
 const BOUND_EXCESS: [f64; 3] = [0.04, 0.12, 0.36];
 
+/// Lattices smaller than this many cells skip the bounds: their whole wave costs less
+/// than the tries (a 100 × 100 room map: 0.085 ms for the wave, 0.157 ms with the
+/// three bounds its route needs).
+const BOUNDED_FROM_CELLS: usize = 1 << 16;
+
 /// The field and the route on `lattice` from `start`, and the seconds spent extracting
-/// routes. A diffusion that stops at the start tries the bounds of [`BOUND_EXCESS`]
-/// first and keeps the first whose route provably is the whole field's.
+/// routes. A diffusion that stops at the start, on a lattice of at least
+/// `bounded_from_cells` cells, tries the bounds of [`BOUND_EXCESS`] first and keeps the
+/// first whose route provably is the whole field's.
 fn field_and_route(
     lattice: &Lattice,
     diffusion: &DiffusionOptions,
     start: Point,
+    bounded_from_cells: usize,
 ) -> Result<(DistanceField, Option<Route>, f64), Error> {
     let mut route_seconds = 0.0;
     let mut extract = |field: &DistanceField| {
@@ -353,7 +361,9 @@ fn field_and_route(
         route_seconds += clock.elapsed().as_secs_f64();
         route
     };
-    if let (Some(ticks), Some(goal)) = (bounded_ticks(diffusion), lattice.goal()) {
+    let large = lattice.width() * lattice.height() >= bounded_from_cells;
+    let bounded = bounded_ticks(diffusion).filter(|_| large);
+    if let (Some(ticks), Some(goal)) = (bounded, lattice.goal()) {
         let unit = diffusion.lateral_cost / ticks.0 as f64;
         let estimate = octile_ticks(start.0.abs_diff(goal.0), start.1.abs_diff(goal.1), ticks);
         // A step's worth of slack, so that the cheapest paths' neighbours fit too.
@@ -462,6 +472,56 @@ pub fn goal_distance(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// A map of free cells and obstacles at `density`, with free endpoints.
+    fn bounded_case() -> impl Strategy<Value = (usize, usize, Vec<u8>, Point, Point)> {
+        (1usize..=130, 1usize..=70, 0.0f64..0.4).prop_flat_map(|(width, height, density)| {
+            let cells = width * height;
+            (
+                prop::collection::vec(prop::bool::weighted(density), cells),
+                0..cells,
+                0..cells,
+            )
+                .prop_map(move |(blocked, start, goal)| {
+                    let mut map: Vec<u8> = blocked.iter().map(|&b| if b { 2 } else { 0 }).collect();
+                    map[start] = 0;
+                    map[goal] = 0;
+                    let point = |index: usize| (index % width, index / width);
+                    (width, height, map, point(start), point(goal))
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+
+        /// The bounded tries give the route, metrics and GD(start) of the whole field.
+        #[test]
+        fn bounds_keep_the_route(
+            (width, height, map, start, goal) in bounded_case(),
+            inflate in 0usize..=1,
+            corner_cutting in any::<bool>(),
+            diagonal in prop_oneof![Just(1.5), Just(1.0), Just(2.0), Just(1.25)],
+        ) {
+            let mut lattice = map_lattice(width, height, &map, start, goal).expect("free endpoints");
+            enlarge(&mut lattice, inflate);
+            let diffusion = DiffusionOptions {
+                diagonal_cost: diagonal,
+                corner_cutting,
+                stop_at: Some(start),
+                ..DiffusionOptions::default()
+            };
+            let (field, route, _) = field_and_route(&lattice, &diffusion, start, 0).unwrap();
+            let (whole, expected, _) = field_and_route(&lattice, &diffusion, start, usize::MAX).unwrap();
+            prop_assert_eq!(field.get(start.0, start.1), whole.get(start.0, start.1));
+            prop_assert_eq!(route.map(|route| route.cells), expected.map(|route| route.cells));
+            for (&got, &exact) in field.values().iter().zip(whole.values()) {
+                // Left out or above: never below the GD.
+                prop_assert!(got >= exact || !exact.is_finite() || got == exact);
+            }
+        }
+    }
 
     use crate::lattice::map_from_text as cells;
 

@@ -495,8 +495,9 @@ proptest! {
         check_plan(&case, start, goal, Variant::PathpDS, &options)?;
     }
 
-    /// Stopping the exact diffusion at the start (and so bounding it, A*-like) changes
-    /// neither route nor metrics, with the variants' costs and the other wave layouts.
+    /// Stopping the exact diffusion at the start changes neither route nor metrics, with
+    /// the variants' costs and the other wave layouts. (Lattices this small skip the
+    /// A*-like bounds; the planner's unit tests check those against the whole field.)
     #[test]
     fn plan_stopped_at_start_keeps_the_route(
         (case, start, goal) in map_with_endpoints(),
