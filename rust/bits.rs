@@ -498,12 +498,6 @@ impl TilePlane {
         self.width.div_ceil(8)
     }
 
-    /// Tiles in a column of the lattice, border tiles not counted.
-    #[inline]
-    pub fn tiles_per_column(&self) -> usize {
-        self.height.div_ceil(8)
-    }
-
     /// The index of the tile at side `side` (a [`side`] constant) of interior tile `index`.
     #[inline]
     pub fn neighbour(&self, index: usize, side: usize) -> usize {

@@ -171,35 +171,36 @@ pub fn diffuse_goal_distance_within(
     let goal = lattice
         .goal()
         .ok_or_else(|| Error::InvalidParameter("the lattice has no goal".into()))?;
-    let ticks = tick_ratio(options.lateral_cost, options.diagonal_cost);
-    Ok(match (ticks, options.stop_at, options.literal) {
-        (Some((lateral, diagonal)), Some(stop), false) => {
+    Ok(bounded_wave_ticks(options)
+        .zip(options.stop_at)
+        .map(|((lateral, diagonal), stop)| {
             let unit = options.lateral_cost / lateral as f64;
             // The largest whole tick within the bound (nudged up past rounding).
             let limit = (bound / unit + 1e-9).floor().max(0.0) as usize;
-            let prune = Prune {
-                stop,
-                limit,
-                ticks: (lateral, diagonal),
-            };
-            Some(cost_wave(
+            cost_wave(
                 lattice,
                 options,
                 goal,
                 lateral,
                 diagonal,
-                Some(prune),
-            ))
-        }
-        _ => None,
-    })
+                Some(Prune { stop, limit }),
+            )
+        }))
+}
+
+/// The wave ticks `(lateral, diagonal)` of a diffusion that [`diffuse_goal_distance_within`]
+/// can bound: exact, rational costs, stopping at a cell.
+pub(crate) fn bounded_wave_ticks(options: &DiffusionOptions) -> Option<(u64, u64)> {
+    let bounded = options.stop_at.is_some() && !options.literal;
+    bounded
+        .then(|| tick_ratio(options.lateral_cost, options.diagonal_cost))
+        .flatten()
 }
 
 /// The pruning of a bounded wave: ticks past `limit` cannot count for `stop`.
 struct Prune {
     stop: Point,
     limit: usize,
-    ticks: (u64, u64),
 }
 
 /// The octile estimate, in ticks of `lateral` and `diagonal`, of the cost of going
@@ -211,7 +212,7 @@ pub(crate) fn octile_ticks(dx: usize, dy: usize, (lateral, diagonal): (u64, u64)
 }
 
 /// Integer ticks `(lateral, diagonal)` with the ratio K_D/K_L, if a small one exists.
-pub(crate) fn tick_ratio(lateral_cost: f64, diagonal_cost: f64) -> Option<(u64, u64)> {
+fn tick_ratio(lateral_cost: f64, diagonal_cost: f64) -> Option<(u64, u64)> {
     let ratio = diagonal_cost / lateral_cost;
     (1..=MAX_TICKS).find_map(|lateral| {
         let diagonal = (ratio * lateral as f64).round();
@@ -298,33 +299,47 @@ impl Worklist {
             len: 0,
         }
     }
+
+    /// Appends `tile` when its group went from empty (`before`, the group's slots and
+    /// held cells before) to holding `added`.
+    #[inline(always)]
+    fn join(&mut self, tile: usize, before: u64, added: u64) {
+        self.tiles[self.len] = tile as u32;
+        self.len += usize::from((before == 0) & (added != 0));
+    }
+}
+
+impl<const SLOTS: usize> TileState<SLOTS> {
+    /// What group `group` of `BATCH` slots, from slot `first`, holds: its candidates
+    /// and, with PAIR, the cells held back for it.
+    #[inline(always)]
+    fn group_holds<const BATCH: usize>(&self, first: usize, group: usize) -> u64 {
+        // Slot indices are taken modulo the ring: for the power-of-two rings that is a
+        // mask, and the index needs no bounds check.
+        let held = self.held[group % 2];
+        (0..BATCH).fold(held, |any, k| any | self.slots[(first + k) % SLOTS])
+    }
 }
 
 /// Ors the still open cells of `bits[k]` into slot `first + k` of `state`, tile
 /// `tile`'s, and appends the tile to `list`, the worklist of the group of `BATCH` slots
-/// starting at `group_first`, when that added the group's first candidate; `held` is
-/// what the tile holds back for that group.
+/// starting at `first`, when that added the group's first candidate.
 #[inline(always)]
 fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
     state: &mut TileState<SLOTS>,
-    group_first: usize,
     first: usize,
     bits: [u64; WORDS],
-    held: u64,
     list: &mut Worklist,
     tile: usize,
 ) {
-    // Slot indices are taken modulo the ring: for the power-of-two rings that is a
-    // mask, and the index needs no bounds check.
-    let before = (0..BATCH).fold(held, |any, k| any | state.slots[(group_first + k) % SLOTS]);
+    let before = state.group_holds::<BATCH>(first, first / BATCH);
     let mut added = 0;
     for (k, &word) in bits.iter().enumerate() {
         let word = word & state.open;
         state.slots[(first + k) % SLOTS] |= word;
         added |= word;
     }
-    list.tiles[list.len] = tile as u32;
-    list.len += usize::from((before == 0) & (added != 0));
+    list.join(tile, before, added);
 }
 
 /// The exact wave: tick `t` settles the cells whose cheapest cost is `t` units.
@@ -417,7 +432,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 // Columns and rows from the stop cell to the tile's nearest cell.
                 let dx = x.saturating_sub(sx).max(sx.saturating_sub(x + 7));
                 let dy = y.saturating_sub(sy).max(sy.saturating_sub(y + 7));
-                octile_ticks(dx, dy, prune.ticks) as usize
+                octile_ticks(dx, dy, (lateral_ticks as u64, diagonal_ticks as u64)) as usize
             })
             .collect();
         (prune.limit, lowest)
@@ -429,9 +444,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     add::<SLOTS, BATCH, 1>(
         &mut tiles[goal_tile],
         0,
-        0,
         [goal_bit],
-        0,
         &mut lists[0],
         goal_tile,
     );
@@ -461,7 +474,6 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         let current = std::mem::take(&mut lists[group]);
         let mut reach = Reach {
             near_first,
-            near_group,
             near_list: std::mem::take(&mut lists[near_group]),
             far_first,
             far_list: if far_group == near_group {
@@ -496,7 +508,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             };
             let any = arrived.iter().fold(0, |any, &bits| any | bits);
             if any | held == 0 {
-                // Its candidates all settled earlier by other paths.
+                // Its candidates settled earlier by other paths, or lie past the bound.
                 continue;
             }
             if let Some((stop_tile, stop_bit)) = stop {
@@ -547,13 +559,9 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 // diagonally; the tile stays in that batch's worklist meanwhile.
                 let late = arrived[BATCH - 1];
                 let state = &mut tiles[tile];
-                let before =
-                    state.slots[near_first % SLOTS] | state.slots[(near_first + 1) % SLOTS];
-                let before = before | state.held[near_group];
+                let before = state.group_holds::<BATCH>(near_first, near_group);
                 state.held[near_group] |= late;
-                let list = &mut reach.near_list;
-                list.tiles[list.len] = tile as u32;
-                list.len += usize::from((before == 0) & (late != 0));
+                reach.near_list.join(tile, before, late);
             }
         }
         let Reach {
@@ -595,7 +603,6 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 /// farther group of ticks it reaches.
 struct Reach {
     near_first: usize,
-    near_group: usize,
     near_list: Worklist,
     far_first: usize,
     far_list: Worklist,
@@ -622,18 +629,17 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 lateral[0][side] | diagonal[0][side],
                 lateral[last][side] | diagonal[last][side],
             ];
-            let held = state.held[reach.near_group];
-            add::<SLOTS, BATCH, 2>(state, near, near, bits, held, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 2>(state, near, bits, &mut reach.near_list, target);
         }
         MERGED => {
             let bits = [lateral[0][side] | diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, near, bits, 0, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near_list, target);
         }
         _ => {
             let bits = [lateral[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, near, bits, 0, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near_list, target);
             let bits = [diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, far, far, bits, 0, &mut reach.far_list, target);
+            add::<SLOTS, BATCH, 1>(state, far, bits, &mut reach.far_list, target);
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::bits::Direction;
 use crate::diffusion::{
-    diffuse_goal_distance, diffuse_goal_distance_within, octile_ticks, tick_ratio,
+    bounded_wave_ticks, diffuse_goal_distance, diffuse_goal_distance_within, octile_ticks,
     DiffusionOptions, DistanceField,
 };
 use crate::error::Error;
@@ -362,7 +362,7 @@ fn field_and_route(
         route
     };
     let large = lattice.width() * lattice.height() >= bounded_from_cells;
-    let bounded = bounded_ticks(diffusion).filter(|_| large);
+    let bounded = bounded_wave_ticks(diffusion).filter(|_| large);
     if let (Some(ticks), Some(goal)) = (bounded, lattice.goal()) {
         let unit = diffusion.lateral_cost / ticks.0 as f64;
         let estimate = octile_ticks(start.0.abs_diff(goal.0), start.1.abs_diff(goal.1), ticks);
@@ -395,14 +395,6 @@ fn field_and_route(
     Ok((field, route, route_seconds))
 }
 
-/// The wave ticks of a diffusion that stops at the start, if it can be bounded.
-fn bounded_ticks(diffusion: &DiffusionOptions) -> Option<(u64, u64)> {
-    let exact = diffusion.stop_at.is_some() && !diffusion.literal;
-    exact
-        .then(|| tick_ratio(diffusion.lateral_cost, diffusion.diagonal_cost))
-        .flatten()
-}
-
 /// Whether `route`, extracted from a field bounded by `bound` ticks around `start`, is
 /// the route of the whole field. Cells whose tick plus estimate is within the bound
 /// hold their exact GD; any other cell costs more than the bound minus its estimate.
@@ -422,31 +414,22 @@ fn route_holds_within(
         let tick = (value / unit).round() as u64;
         (value.is_finite() && tick + estimate((x, y)) <= bound).then_some(tick)
     };
-    let traversable = |(x, y): Point| {
-        matches!(
-            lattice.state(x, y),
-            CellState::Free | CellState::Start | CellState::Goal
-        )
-    };
     let last = route.cells.len().saturating_sub(1);
     route.cells.iter().enumerate().all(|(index, &cell)| {
         let Some(tick) = within(cell) else {
             return false;
         };
-        // The goal chooses nothing.
+        // The goal chooses nothing. Every traversable neighbour counts, whatever the
+        // corner rule (the check covers more cells than the route may step to).
         index == last
-            || Direction::RING.iter().all(|dir| {
-                let (dx, dy) = dir.offset();
-                let neighbour = (
-                    cell.0.wrapping_add_signed(dx),
-                    cell.1.wrapping_add_signed(dy),
-                );
-                let inside = neighbour.0 < lattice.width() && neighbour.1 < lattice.height();
-                !inside
-                    || !traversable(neighbour)
-                    || within(neighbour).is_some()
-                    || bound >= estimate(neighbour) + tick
-            })
+            || Direction::RING
+                .iter()
+                .all(|&dir| match lattice.step(cell, dir, true) {
+                    None => true,
+                    Some(neighbour) => {
+                        within(neighbour).is_some() || bound >= estimate(neighbour) + tick
+                    }
+                })
     })
 }
 
