@@ -19,6 +19,9 @@ use crate::error::Error;
 use crate::lattice::{BitPlane, Lattice, Point};
 use std::cmp::Ordering;
 use std::collections::{BTreeMap, BinaryHeap};
+use ticks::FieldBuffer;
+
+mod ticks;
 
 /// Largest tick count of one step the wave accepts; other ratios use Dijkstra.
 const MAX_TICKS: u64 = 32;
@@ -406,10 +409,8 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         u32::try_from(tile_count).is_ok(),
         "a lattice of more than 2^32 tiles"
     );
-    // The tick each cell settled at, plus one (0: none yet), 64 per tile, tile after
-    // tile: a tile's cells lie together, where rows of GD values would put them a row's
-    // length apart, and the field is written out row by row once at the end.
-    let mut ticks = vec![0i32; tile_count * 64];
+    // The tick each cell settled at, plus one (0: none yet), tile after tile.
+    let mut field = FieldBuffer::new(&open);
     let mut tiles: Vec<TileState<SLOTS>> = open
         .words()
         .iter()
@@ -520,7 +521,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             }
             settled_any |= any;
             settled_late |= arrived[BATCH - 1];
-            record_ticks(&mut ticks, tile, arrived, tick);
+            record_ticks(field.tile_mut(tile), arrived, tick);
             let lateral = arrived.map(spread_tile_lateral);
             // PAIR steps the held cells and the first tick's diagonally; the others
             // step each tick's.
@@ -588,13 +589,13 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         }
         tick += BATCH;
     }
-    // The field's values are the largest buffer: the wave's own go first.
+    // The wave's own buffers go before the values are written.
     drop((tiles, lists));
     let unit = options.lateral_cost / lateral_ticks as f64;
     DistanceField {
         width,
         height,
-        values: values_from_ticks(&open, &ticks, unit),
+        values: field.into_values(&open, unit),
         steps: last_tick,
     }
 }
@@ -647,19 +648,15 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 /// The four corner cells of a tile: only they step into the corner tiles.
 const TILE_CORNERS: u64 = 1 | 1 << 7 | 1 << 56 | 1 << 63;
 
-/// Records the ticks of the cells of tile `tile` settled by a batch: `arrived[k]`
-/// holds the cells of the batch's tick `first_tick + k`. Each cell keeps its tick plus
-/// one, so 0 is a cell without a tick.
+/// Records the ticks of a tile's cells settled by a batch: `arrived[k]` holds the
+/// cells of the batch's tick `first_tick + k`. Each cell keeps its tick plus one, so 0
+/// is a cell without a tick.
 #[inline]
 fn record_ticks<const BATCH: usize>(
-    ticks: &mut [i32],
-    tile: usize,
+    cells: &mut [i32; 64],
     arrived: [u64; BATCH],
     first_tick: usize,
 ) {
-    let cells: &mut [i32; 64] = (&mut ticks[tile * 64..tile * 64 + 64])
-        .try_into()
-        .expect("a tile holds 64 cells");
     let later = if BATCH > 1 { arrived[BATCH - 1] } else { 0 };
     let stored = i32::try_from(first_tick + 1).expect("fewer than 2^31 ticks");
     let mut rest = arrived.iter().fold(0, |all, &bits| all | bits);
@@ -671,35 +668,6 @@ fn record_ticks<const BATCH: usize>(
         // Clear the lowest set bit.
         rest &= rest - 1;
     }
-}
-
-/// The row-major GD values of the tile-ordered `ticks` (indexed like `plane`'s tiles,
-/// each tick plus one): `tick * unit`, infinite for cells without a tick.
-fn values_from_ticks(plane: &TilePlane, ticks: &[i32], unit: f64) -> Vec<f64> {
-    let (width, height) = (plane.width(), plane.height());
-    let mut values = Vec::with_capacity(width * height);
-    for y in 0..height {
-        let (tile_y, row) = (y / 8, y % 8);
-        for tile_x in 0..plane.tiles_per_row() {
-            let first = plane.index(tile_x, tile_y) * 64 + row * 8;
-            let cells: &[i32; 8] = ticks[first..first + 8].try_into().expect("8 cells");
-            // Signed ticks convert to floats in one instruction; no lane branches.
-            let row_values: [f64; 8] = std::array::from_fn(|column| {
-                let value = f64::from(cells[column] - 1) * unit;
-                if cells[column] != 0 {
-                    value
-                } else {
-                    f64::INFINITY
-                }
-            });
-            // Whole tile rows as one fixed-size copy; only the last tile may be narrower.
-            match width - 8 * tile_x {
-                8.. => values.extend_from_slice(&row_values),
-                columns => values.extend_from_slice(&row_values[..columns]),
-            }
-        }
-    }
-    values
 }
 
 /// Calls `write(cell)` with the row-major cell index of each set bit of word `index`.
