@@ -286,9 +286,10 @@ struct TileState<const SLOTS: usize> {
 /// The tiles with candidates in one group of ticks, in the order they got them: a tile
 /// is in the list exactly while some slot of the group holds a candidate (or it holds
 /// cells back for the group), so it joins when those go from empty to not, and
-/// settling empties them. The list has room for every tile and one more, so an append
-/// always writes and only counts the tile when it is new: no branch. Settling a batch
-/// walks its list, so the work follows the front, never the whole lattice.
+/// settling empties them. Settling a batch walks its list, so the work follows the
+/// front, never the whole lattice. A tile's visit gathers the tiles it adds in
+/// [`Joiners`] and appends them in one copy: the list keeps room for every tile and a
+/// whole `Joiners` more.
 #[derive(Default)]
 struct Worklist {
     tiles: Vec<u32>,
@@ -298,17 +299,40 @@ struct Worklist {
 impl Worklist {
     fn with_room(tiles: usize) -> Self {
         Worklist {
-            tiles: vec![0; tiles + 1],
+            tiles: vec![0; tiles + JOINERS],
             len: 0,
         }
     }
 
-    /// Appends `tile` when its group went from empty (`before`, the group's slots and
+    /// Appends the tiles `joiners` gathered, copying the whole fixed-size array (only
+    /// the gathered ones count).
+    #[inline(always)]
+    fn append(&mut self, joiners: &mut Joiners) {
+        self.tiles[self.len..self.len + JOINERS].copy_from_slice(&joiners.tiles);
+        self.len += joiners.count;
+        joiners.count = 0;
+    }
+}
+
+/// Room for the tiles one visit adds to a worklist: its own tile and eight neighbours.
+const JOINERS: usize = 16;
+
+/// The tiles one visit adds to a worklist, in order. An add always writes the tile
+/// and only counts it when it is new: no branch, and the masked index of the fixed
+/// array needs no bounds check.
+#[derive(Default)]
+struct Joiners {
+    tiles: [u32; JOINERS],
+    count: usize,
+}
+
+impl Joiners {
+    /// Adds `tile` when its group went from empty (`before`, the group's slots and
     /// held cells before) to holding `added`.
     #[inline(always)]
     fn join(&mut self, tile: usize, before: u64, added: u64) {
-        self.tiles[self.len] = tile as u32;
-        self.len += usize::from((before == 0) & (added != 0));
+        self.tiles[self.count % JOINERS] = tile as u32;
+        self.count += usize::from((before == 0) & (added != 0));
     }
 }
 
@@ -325,14 +349,14 @@ impl<const SLOTS: usize> TileState<SLOTS> {
 }
 
 /// Ors the still open cells of `bits[k]` into slot `first + k` of `state`, tile
-/// `tile`'s, and appends the tile to `list`, the worklist of the group of `BATCH` slots
-/// starting at `first`, when that added the group's first candidate.
+/// `tile`'s, and adds the tile to `joiners`, those of the worklist of the group of
+/// `BATCH` slots starting at `first`, when that added the group's first candidate.
 #[inline(always)]
 fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
     state: &mut TileState<SLOTS>,
     first: usize,
     bits: [u64; WORDS],
-    list: &mut Worklist,
+    joiners: &mut Joiners,
     tile: usize,
 ) {
     let before = state.group_holds::<BATCH>(first, first / BATCH);
@@ -342,7 +366,7 @@ fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
         state.slots[(first + k) % SLOTS] |= word;
         added |= word;
     }
-    list.join(tile, before, added);
+    joiners.join(tile, before, added);
 }
 
 /// The exact wave: tick `t` settles the cells whose cheapest cost is `t` units.
@@ -442,13 +466,15 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         .map(|_| Worklist::with_room(tile_count))
         .collect();
     let (goal_tile, goal_bit) = open.locate(goal.0, goal.1);
+    let mut goal_joiners = Joiners::default();
     add::<SLOTS, BATCH, 1>(
         &mut tiles[goal_tile],
         0,
         [goal_bit],
-        &mut lists[0],
+        &mut goal_joiners,
         goal_tile,
     );
+    lists[0].append(&mut goal_joiners);
     // The stop cell counts only if the wave can settle it at all.
     let stop = options
         .stop_at
@@ -476,12 +502,14 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         let mut reach = Reach {
             near_first,
             near_list: std::mem::take(&mut lists[near_group]),
+            near: Joiners::default(),
             far_first,
             far_list: if far_group == near_group {
                 Worklist::default()
             } else {
                 std::mem::take(&mut lists[far_group])
             },
+            far: Joiners::default(),
         };
         let (mut settled_any, mut settled_late) = (0u64, 0u64);
         for &tile in &current.tiles[..current.len] {
@@ -562,7 +590,11 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 let state = &mut tiles[tile];
                 let before = state.group_holds::<BATCH>(near_first, near_group);
                 state.held[near_group] |= late;
-                reach.near_list.join(tile, before, late);
+                reach.near.join(tile, before, late);
+            }
+            reach.near_list.append(&mut reach.near);
+            if far_group != near_group {
+                reach.far_list.append(&mut reach.far);
             }
         }
         let Reach {
@@ -605,8 +637,10 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 struct Reach {
     near_first: usize,
     near_list: Worklist,
+    near: Joiners,
     far_first: usize,
     far_list: Worklist,
+    far: Joiners,
 }
 
 /// Adds the spreads `lateral[k]`, `diagonal[k]` of a batch's tick `k` that land on side
@@ -630,17 +664,17 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 lateral[0][side] | diagonal[0][side],
                 lateral[last][side] | diagonal[last][side],
             ];
-            add::<SLOTS, BATCH, 2>(state, near, bits, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 2>(state, near, bits, &mut reach.near, target);
         }
         MERGED => {
             let bits = [lateral[0][side] | diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near, target);
         }
         _ => {
             let bits = [lateral[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near_list, target);
+            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near, target);
             let bits = [diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, far, bits, &mut reach.far_list, target);
+            add::<SLOTS, BATCH, 1>(state, far, bits, &mut reach.far, target);
         }
     }
 }
