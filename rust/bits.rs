@@ -597,6 +597,42 @@ pub fn spread_tile_diagonal(sources: [u64; 4]) -> TileSpread {
     ]
 }
 
+/// The cells one lateral step from `lateral` or one diagonal step from `diagonal` (any
+/// diagonal direction: corners may be cut), by side: the word-wise union of
+/// [`spread_tile_lateral`] and [`spread_tile_diagonal`], in fewer operations. A
+/// diagonal step is a step east or west followed by one north or south, and the column
+/// masks that drop what a step east or west wraps hold for every row, so the diagonal
+/// spread is the vertical spread of the horizontal one.
+#[inline(always)]
+pub fn spread_tile_step(lateral: u64, diagonal: u64) -> TileSpread {
+    // One column east or west inside the tile, without wrapping into the next row.
+    let across = |bits: u64| (bits << 1 & !TILE_FIRST_COLUMN) | (bits >> 1 & !TILE_LAST_COLUMN);
+    // One row north or south inside the tile (rows 0 and 7 shift out of the word).
+    let up_down = |bits: u64| bits >> 8 | bits << 8;
+    // The cells a vertical step leaves from: lateral sources and the diagonal ones
+    // moved a column already.
+    let diagonal_across = across(diagonal);
+    let vertical = lateral | diagonal_across;
+    // Column 7 and column 0 of the sources, moved to column 0 / 7 of the tile beside.
+    let east = |bits: u64| (bits & TILE_LAST_COLUMN) >> 7;
+    let west = |bits: u64| (bits & TILE_FIRST_COLUMN) << 7;
+    [
+        across(lateral) | up_down(vertical),
+        // Row 0 steps north into row 7 of the tile above, row 7 south into row 0 below.
+        (vertical & TILE_FIRST_ROW) << 56,
+        vertical >> 56,
+        // Into the tile beside: lateral sources in the same row, diagonal ones a row up
+        // or down (within the tile beside: rows 0 and 7 shift out).
+        east(lateral) | up_down(east(diagonal)),
+        west(lateral) | up_down(west(diagonal)),
+        // Corner tiles: one corner cell each, to the opposite corner.
+        (diagonal & 1 << 7) << 49,
+        (diagonal & 1) << 63,
+        diagonal >> 63,
+        (diagonal >> 49) & 1 << 7,
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -697,6 +733,31 @@ mod tests {
         }
         cells.sort_unstable();
         cells
+    }
+
+    #[test]
+    fn tile_step_is_the_union_of_both_spreads() {
+        // Random words (a fixed xorshift sequence) and every single cell.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let singles = (0..64).flat_map(|bit| [(1u64 << bit, 0), (0, 1u64 << bit)]);
+        let random: Vec<(u64, u64)> = (0..2000).map(|_| (next() & next(), next())).collect();
+        for (lateral, diagonal) in singles.chain(random) {
+            let lateral_spread = spread_tile_lateral(lateral);
+            let diagonal_spread = spread_tile_diagonal([diagonal; 4]);
+            let union: TileSpread =
+                std::array::from_fn(|side| lateral_spread[side] | diagonal_spread[side]);
+            assert_eq!(
+                spread_tile_step(lateral, diagonal),
+                union,
+                "{lateral:#x} {diagonal:#x}"
+            );
+        }
     }
 
     #[test]

@@ -12,8 +12,8 @@
 //!   and kept, until the start has a value.
 
 use crate::bits::{
-    neighbour_word, spread_tile_diagonal, spread_tile_lateral, spread_word, Direction, TilePlane,
-    TileSpread,
+    neighbour_word, spread_tile_diagonal, spread_tile_lateral, spread_tile_step, spread_word,
+    Direction, TilePlane, TileSpread,
 };
 use crate::error::Error;
 use crate::lattice::{BitPlane, Lattice, Point};
@@ -550,24 +550,48 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             settled_any |= any;
             settled_late |= arrived[BATCH - 1];
             record_ticks(field.tile_mut(tile), arrived, tick);
-            let lateral = arrived.map(spread_tile_lateral);
             // PAIR steps the held cells and the first tick's diagonally; the others
             // step each tick's.
             let mut diagonal_sources = arrived;
             if LAYOUT == PAIR {
                 diagonal_sources = std::array::from_fn(|k| if k == 0 { held } else { arrived[0] });
             }
-            let diagonal = diagonal_sources.map(|bits| {
+            let diagonal = |bits: u64| {
                 spread_tile_diagonal(match permits {
                     None => [bits; 4],
                     Some(planes) => planes.each_ref().map(|plane| bits & plane.words()[tile]),
                 })
-            });
+            };
+            // What lands in the nearer group, tick by tick, and (SINGLE) in the farther.
+            let (near_steps, far_steps): ([TileSpread; BATCH], [TileSpread; BATCH]) =
+                if LAYOUT == SINGLE {
+                    (
+                        arrived.map(spread_tile_lateral),
+                        diagonal_sources.map(diagonal),
+                    )
+                } else {
+                    let steps = std::array::from_fn(|k| match permits {
+                        None => spread_tile_step(arrived[k], diagonal_sources[k]),
+                        Some(_) => {
+                            let (lateral, diagonal) = (
+                                spread_tile_lateral(arrived[k]),
+                                diagonal(diagonal_sources[k]),
+                            );
+                            std::array::from_fn(|side| lateral[side] | diagonal[side])
+                        }
+                    });
+                    (steps, [[0; 9]; BATCH])
+                };
             let mut spread_side = |side: usize, offset: isize| {
                 let target = tile.wrapping_add_signed(offset);
                 let state = &mut tiles[target];
                 spread_to::<SLOTS, BATCH, LAYOUT>(
-                    state, target, side, &lateral, &diagonal, &mut reach,
+                    state,
+                    target,
+                    side,
+                    &near_steps,
+                    &far_steps,
+                    &mut reach,
                 );
             };
             // The own tile and the four edge tiles without a test (a front crossing a
@@ -643,39 +667,24 @@ struct Reach {
     far: Joiners,
 }
 
-/// Adds the spreads `lateral[k]`, `diagonal[k]` of a batch's tick `k` that land on side
-/// `side` of their tile to `state`, the state of the tile `target` there.
+/// Adds the spreads of a batch that land on side `side` of their tile to `state`, the
+/// state of the tile `target` there: `near[k][side]` to the nearer group's tick `k`
+/// and (SINGLE) `far[0][side]` to the farther group.
 #[inline(always)]
 fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     state: &mut TileState<SLOTS>,
     target: usize,
     side: usize,
-    lateral: &[TileSpread; BATCH],
-    diagonal: &[TileSpread; BATCH],
+    near: &[TileSpread; BATCH],
+    far: &[TileSpread; BATCH],
     reach: &mut Reach,
 ) {
-    let last = BATCH - 1;
-    // Spreads start their groups: the nearer one at `near`, the farther at `far`.
-    let (near, far) = (reach.near_first, reach.far_first);
-    match LAYOUT {
-        PAIR => {
-            // The diagonal steps are those of the held cells and of the first tick.
-            let bits = [
-                lateral[0][side] | diagonal[0][side],
-                lateral[last][side] | diagonal[last][side],
-            ];
-            add::<SLOTS, BATCH, 2>(state, near, bits, &mut reach.near, target);
-        }
-        MERGED => {
-            let bits = [lateral[0][side] | diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near, target);
-        }
-        _ => {
-            let bits = [lateral[0][side]];
-            add::<SLOTS, BATCH, 1>(state, near, bits, &mut reach.near, target);
-            let bits = [diagonal[0][side]];
-            add::<SLOTS, BATCH, 1>(state, far, bits, &mut reach.far, target);
-        }
+    let bits: [u64; BATCH] = std::array::from_fn(|k| near[k][side]);
+    let near_first = reach.near_first;
+    add::<SLOTS, BATCH, BATCH>(state, near_first, bits, &mut reach.near, target);
+    if LAYOUT == SINGLE {
+        let far_first = reach.far_first;
+        add::<SLOTS, BATCH, 1>(state, far_first, [far[0][side]], &mut reach.far, target);
     }
 }
 
