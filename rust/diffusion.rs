@@ -336,34 +336,43 @@ impl Joiners {
     }
 }
 
+/// The slot of tick `k` of group `group` in a ring of `SLOTS` slots in groups of
+/// `BATCH`. The group's first slot is a multiple of `BATCH`, so one index (the group)
+/// addresses all of a group's slots, and the result is below `SLOTS` by its form: no
+/// bounds check.
+#[inline(always)]
+fn slot<const SLOTS: usize, const BATCH: usize>(group: usize, k: usize) -> usize {
+    group % (SLOTS / BATCH) * BATCH + k % BATCH
+}
+
 impl<const SLOTS: usize> TileState<SLOTS> {
-    /// What group `group` of `BATCH` slots, from slot `first`, holds: its candidates
-    /// and, with PAIR, the cells held back for it.
+    /// What group `group` of `BATCH` slots holds: its candidates and, with PAIR, the
+    /// cells held back for it.
     #[inline(always)]
-    fn group_holds<const BATCH: usize>(&self, first: usize, group: usize) -> u64 {
-        // Slot indices are taken modulo the ring: for the power-of-two rings that is a
-        // mask, and the index needs no bounds check.
+    fn group_holds<const BATCH: usize>(&self, group: usize) -> u64 {
         let held = self.held[group % 2];
-        (0..BATCH).fold(held, |any, k| any | self.slots[(first + k) % SLOTS])
+        (0..BATCH).fold(held, |any, k| {
+            any | self.slots[slot::<SLOTS, BATCH>(group, k)]
+        })
     }
 }
 
-/// Ors the still open cells of `bits[k]` into slot `first + k` of `state`, tile
-/// `tile`'s, and adds the tile to `joiners`, those of the worklist of the group of
-/// `BATCH` slots starting at `first`, when that added the group's first candidate.
+/// Ors the still open cells of `bits[k]` into tick `k` of group `group` of `state`,
+/// tile `tile`'s, and adds the tile to `joiners`, those of the group's worklist, when
+/// that added the group's first candidate.
 #[inline(always)]
 fn add<const SLOTS: usize, const BATCH: usize, const WORDS: usize>(
     state: &mut TileState<SLOTS>,
-    first: usize,
+    group: usize,
     bits: [u64; WORDS],
     joiners: &mut Joiners,
     tile: usize,
 ) {
-    let before = state.group_holds::<BATCH>(first, first / BATCH);
+    let before = state.group_holds::<BATCH>(group);
     let mut added = 0;
     for (k, &word) in bits.iter().enumerate() {
         let word = word & state.open;
-        state.slots[(first + k) % SLOTS] |= word;
+        state.slots[slot::<SLOTS, BATCH>(group, k)] |= word;
         added |= word;
     }
     joiners.join(tile, before, added);
@@ -500,10 +509,10 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
         // The batch's worklist and those its spreads go to, out of `lists` while in use.
         let current = std::mem::take(&mut lists[group]);
         let mut reach = Reach {
-            near_first,
+            near_group,
             near_list: std::mem::take(&mut lists[near_group]),
             near: Joiners::default(),
-            far_first,
+            far_group,
             far_list: if far_group == near_group {
                 Worklist::default()
             } else {
@@ -517,7 +526,8 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             let state = &mut tiles[tile];
             let mut still_open = state.open;
             let mut arrived: [u64; BATCH] = std::array::from_fn(|k| {
-                let bits = std::mem::take(&mut state.slots[(first_slot + k) % SLOTS]) & still_open;
+                let bits =
+                    std::mem::take(&mut state.slots[slot::<SLOTS, BATCH>(group, k)]) & still_open;
                 still_open &= !bits;
                 bits
             });
@@ -612,7 +622,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
                 // diagonally; the tile stays in that batch's worklist meanwhile.
                 let late = arrived[BATCH - 1];
                 let state = &mut tiles[tile];
-                let before = state.group_holds::<BATCH>(near_first, near_group);
+                let before = state.group_holds::<BATCH>(near_group);
                 state.held[near_group] |= late;
                 reach.near.join(tile, before, late);
             }
@@ -659,10 +669,10 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 /// Where a batch's spreads go: the first slot and the worklist of the nearer and the
 /// farther group of ticks it reaches.
 struct Reach {
-    near_first: usize,
+    near_group: usize,
     near_list: Worklist,
     near: Joiners,
-    far_first: usize,
+    far_group: usize,
     far_list: Worklist,
     far: Joiners,
 }
@@ -680,11 +690,11 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     reach: &mut Reach,
 ) {
     let bits: [u64; BATCH] = std::array::from_fn(|k| near[k][side]);
-    let near_first = reach.near_first;
-    add::<SLOTS, BATCH, BATCH>(state, near_first, bits, &mut reach.near, target);
+    let near_group = reach.near_group;
+    add::<SLOTS, BATCH, BATCH>(state, near_group, bits, &mut reach.near, target);
     if LAYOUT == SINGLE {
-        let far_first = reach.far_first;
-        add::<SLOTS, BATCH, 1>(state, far_first, [far[0][side]], &mut reach.far, target);
+        let far_group = reach.far_group;
+        add::<SLOTS, BATCH, 1>(state, far_group, [far[0][side]], &mut reach.far, target);
     }
 }
 
