@@ -314,7 +314,8 @@ impl Worklist {
     }
 }
 
-/// Room for the tiles one visit adds to a worklist: its own tile and eight neighbours.
+/// Room for the tiles one visit adds to a worklist (its own tile and eight neighbours),
+/// a power of two so that the index mask keeps within it.
 const JOINERS: usize = 16;
 
 /// The tiles one visit adds to a worklist, in order. An add always writes the tile
@@ -666,8 +667,8 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     }
 }
 
-/// Where a batch's spreads go: the first slot and the worklist of the nearer and the
-/// farther group of ticks it reaches.
+/// Where a batch's spreads go: the nearer and the farther group of ticks it reaches,
+/// each with its worklist and the tiles the visit at hand adds to it.
 struct Reach {
     near_group: usize,
     near_list: Worklist,
