@@ -246,26 +246,7 @@ impl Lattice {
     /// [`Error::EmptyMap`], [`Error::ShapeMismatch`], [`Error::BadCellValue`] for an
     /// unknown code, [`Error::InvalidParameter`] for a second start or goal.
     pub fn from_codes(width: usize, height: usize, cells: &[u8]) -> Result<Lattice, Error> {
-        if width == 0 || height == 0 {
-            return Err(Error::EmptyMap);
-        }
-        if width.checked_mul(height) != Some(cells.len()) {
-            return Err(Error::ShapeMismatch {
-                width,
-                height,
-                cells: cells.len(),
-            });
-        }
-        // The maximum of the values (not of references) vectorises; the position is
-        // looked up only for the error.
-        if cells.iter().copied().max() > Some(7) {
-            let index = cells.iter().position(|&code| code > 7).unwrap_or_default();
-            return Err(Error::BadCellValue {
-                x: index % width,
-                y: index / width,
-                value: cells[index] as i64,
-            });
-        }
+        check_cells(width, height, cells, 7)?;
         let [wall, obstacle, virtual_wall, virtual_obstacle, shaded, starts, goals] =
             crate::bits::pack_codes(cells, width, height, [1, 2, 3, 4, 7, 5, 6]);
         let mut lattice = Lattice::new(width, height);
@@ -515,6 +496,44 @@ pub fn for_each_one(plane: &BitPlane, mut visit: impl FnMut(usize, usize)) {
             }
         }
     }
+}
+
+/// Checks `cells`, row-major bytes of a `width` × `height` map: not empty, the right
+/// length, and no value above `highest`.
+///
+/// # Errors
+/// [`Error::EmptyMap`], [`Error::ShapeMismatch`], or [`Error::BadCellValue`] for the
+/// first cell above `highest`.
+pub(crate) fn check_cells(
+    width: usize,
+    height: usize,
+    cells: &[u8],
+    highest: u8,
+) -> Result<(), Error> {
+    if width == 0 || height == 0 {
+        return Err(Error::EmptyMap);
+    }
+    if width.checked_mul(height) != Some(cells.len()) {
+        return Err(Error::ShapeMismatch {
+            width,
+            height,
+            cells: cells.len(),
+        });
+    }
+    // The maximum of the values (not of references) vectorises; the position is
+    // looked up only for the error.
+    if cells.iter().copied().max() > Some(highest) {
+        let index = cells
+            .iter()
+            .position(|&cell| cell > highest)
+            .unwrap_or_default();
+        return Err(Error::BadCellValue {
+            x: index % width,
+            y: index / width,
+            value: cells[index] as i64,
+        });
+    }
+    Ok(())
 }
 
 /// Test support: a map of codes 0/1/2 from text rows, `W` wall, `#` obstacle, anything

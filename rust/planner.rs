@@ -186,26 +186,7 @@ pub fn map_lattice(
     start: Point,
     goal: Point,
 ) -> Result<Lattice, Error> {
-    if width == 0 || height == 0 {
-        return Err(Error::EmptyMap);
-    }
-    if width.checked_mul(height) != Some(cells.len()) {
-        return Err(Error::ShapeMismatch {
-            width,
-            height,
-            cells: cells.len(),
-        });
-    }
-    // The maximum of the values (not of references) vectorises; the position is
-    // looked up only for the error.
-    if cells.iter().copied().max() > Some(2) {
-        let index = cells.iter().position(|&cell| cell > 2).unwrap_or_default();
-        return Err(Error::BadCellValue {
-            x: index % width,
-            y: index / width,
-            value: cells[index] as i64,
-        });
-    }
+    crate::lattice::check_cells(width, height, cells, 2)?;
     for (endpoint, (x, y)) in [("start", start), ("goal", goal)] {
         if x >= width || y >= height {
             return Err(Error::OutOfBounds {
