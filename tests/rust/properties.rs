@@ -506,28 +506,24 @@ proptest! {
         corner_cutting in any::<bool>(),
         diagonal_override in prop_oneof![3 => Just(None), 1 => wave_ratio_cost().prop_map(Some)],
     ) {
-        let full = PlanOptions { inflate, corner_cutting, ..PlanOptions::default() };
+        let mut full = PlanOptions { inflate, corner_cutting, ..PlanOptions::default() };
         if diagonal_override.is_some() {
-            let full = PlanOptions { lateral_cost: Some(1.0), diagonal_cost: diagonal_override, ..full };
-            let stopped = PlanOptions { stop_at_start: true, ..full };
-            let map = case.map();
-            let expected = plan(case.width, case.height, &map, start, goal, variant, &full).expect("valid endpoints");
-            let result = plan(case.width, case.height, &map, start, goal, variant, &stopped).expect("valid endpoints");
-            prop_assert_eq!(result.route.map(|route| route.cells), expected.route.map(|route| route.cells));
-            prop_assert_eq!(result.metrics.map(|m| (m.moves, m.distance, m.cost)), expected.metrics.map(|m| (m.moves, m.distance, m.cost)));
-            return Ok(());
+            full = PlanOptions { lateral_cost: Some(1.0), diagonal_cost: diagonal_override, ..full };
         }
         let stopped = PlanOptions { stop_at_start: true, ..full };
         let map = case.map();
         let expected = plan(case.width, case.height, &map, start, goal, variant, &full).expect("valid endpoints");
-        let model = reference_variant(variant);
-        let reference_plan = reference::plan(&map, case.width, case.height, start, goal, model,
-            reference::PlanOptions { inflate, corner_cutting, literal: false });
         let result = plan(case.width, case.height, &map, start, goal, variant, &stopped).expect("valid endpoints");
         let cells = result.route.as_ref().map(|route| route.cells.clone());
-        prop_assert_eq!(&cells, &reference_plan.route, "{:?}, inflate {}, corner cutting {}", variant, inflate, corner_cutting);
+        if diagonal_override.is_none() {
+            // The reference plans with the variants' own costs.
+            let model = reference_variant(variant);
+            let reference_plan = reference::plan(&map, case.width, case.height, start, goal, model,
+                reference::PlanOptions { inflate, corner_cutting, literal: false });
+            prop_assert_eq!(&cells, &reference_plan.route, "{:?}, inflate {}, corner cutting {}", variant, inflate, corner_cutting);
+            prop_assert_eq!(result.shading_dropped, reference_plan.shading_dropped);
+        }
         prop_assert_eq!(cells, expected.route.map(|route| route.cells));
-        prop_assert_eq!(result.shading_dropped, reference_plan.shading_dropped);
         prop_assert_eq!(result.metrics.map(|m| (m.moves, m.distance, m.cost)), expected.metrics.map(|m| (m.moves, m.distance, m.cost)));
     }
 }
