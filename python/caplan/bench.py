@@ -1,10 +1,13 @@
 """``caplan bench``: caplan against the grid planners users would otherwise pick.
 
 Seeded maps, the same map for every planner in one process, a warm-up call, then
-several timed calls (``time.perf_counter``; the garbage collector is off while timing)
-reported as median, min and max. A planner's time is reported only once its answer
-agrees with the reference; the whole goal-distance field is compared with
-``tcod.path.dijkstra2d`` (cardinal 2, diagonal 3, halved) when tcod is installed.
+timed calls (``time.perf_counter``; the garbage collector is off while timing)
+reported as median, min and max: at least ``--runs`` calls and, for fast ones, as many
+more as fill ``--min-time`` seconds, so that a burst of load on a shared machine moves
+the median of a millisecond call no more than that of a second-long one. A planner's
+time is reported only once its answer agrees with the reference; the whole
+goal-distance field is compared with ``tcod.path.dijkstra2d`` (cardinal 2, diagonal 3,
+halved) when tcod is installed.
 
 What the peak memory columns measure, for one extra (untimed) call:
 
@@ -234,18 +237,36 @@ class Timing:
         return max(self.runs)
 
 
-def time_calls(call: Callable[[], Any], runs: int, warmup: int = 1) -> tuple[Any, Timing]:
-    """Call ``call`` ``warmup`` times, then ``runs`` timed times with the garbage
+@dataclass(frozen=True)
+class Repeats:
+    """How often each planner is timed: at least ``runs`` calls, and more until the
+    timed calls add up to ``min_seconds`` (at most ``max_runs`` calls)."""
+
+    runs: int = 5
+    min_seconds: float = 0.0
+    max_runs: int = 1000
+
+    @classmethod
+    def of(cls, runs: int | Repeats) -> Repeats:
+        """``runs`` as repeats: a bare count times exactly that many calls."""
+        return runs if isinstance(runs, Repeats) else cls(runs=runs)
+
+
+def time_calls(call: Callable[[], Any], runs: int | Repeats, warmup: int = 1) -> tuple[Any, Timing]:
+    """Call ``call`` ``warmup`` times, then time it as ``runs`` says with the garbage
     collector off; returns the last result and the timing (memory not measured)."""
+    repeats = Repeats.of(runs)
     result = None
     for _ in range(warmup):
         result = call()
-    times = []
+    times: list[float] = []
     collecting = gc.isenabled()
     gc.collect()
     gc.disable()
     try:
-        for _ in range(max(1, runs)):
+        while len(times) < max(1, repeats.runs) or (
+            sum(times) < repeats.min_seconds and len(times) < repeats.max_runs
+        ):
             clock = time.perf_counter()
             result = call()
             times.append(time.perf_counter() - clock)
@@ -298,7 +319,7 @@ def measure_memory(call: Callable[[], Any]) -> tuple[float | None, float | None]
     return peak, traced / 2**20
 
 
-def _timed(call: Callable[[], Any], runs: int, memory: bool) -> tuple[Any, Timing]:
+def _timed(call: Callable[[], Any], runs: int | Repeats, memory: bool) -> tuple[Any, Timing]:
     result, timing = time_calls(call, runs)
     if memory:
         peak, traced = measure_memory(call)
@@ -458,7 +479,7 @@ def _peer_row(
     tool: str,
     run: Callable[[], Any],
     check: Callable[[Any], None],
-    runs: int,
+    runs: int | Repeats,
     memory: bool,
 ) -> Row:
     """Time a peer; a peer whose answer disagrees (or fails) gets no time."""
@@ -476,7 +497,9 @@ def _peer_row(
     return row
 
 
-def field_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = True) -> list[Row]:
+def field_rows(
+    bench: BenchMap, peers: Sequence[str], runs: int | Repeats, memory: bool = True
+) -> list[Row]:
     """Task 1: the exact 1 / 1.5 goal-distance field of every reachable cell."""
     grid, goal, start = bench.grid, bench.goal, bench.start
     free = grid == FREE
@@ -595,7 +618,9 @@ def field_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = 
     return rows
 
 
-def route_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = True) -> list[Row]:
+def route_rows(
+    bench: BenchMap, peers: Sequence[str], runs: int | Repeats, memory: bool = True
+) -> list[Row]:
     """Task 2: one route between opposite corners. caplan runs its whole PATHP+D
     pipeline (the map's enlargement steps, diffusion bounded and stopped at the start,
     route, metrics); the peers plan on the map without enlargement."""
@@ -687,7 +712,9 @@ def route_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = 
     return rows
 
 
-def ecr_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = True) -> list[Row]:
+def ecr_rows(
+    bench: BenchMap, peers: Sequence[str], runs: int | Repeats, memory: bool = True
+) -> list[Row]:
     """Task 3: the whole PATHP+D+S pipeline on the route of task 2, and what ECR costs
     next to the field of task 1."""
     grid, start, target, inflate = bench.grid, bench.start, bench.target, bench.inflate
@@ -709,12 +736,14 @@ def ecr_rows(bench: BenchMap, peers: Sequence[str], runs: int, memory: bool = Tr
         row.agrees = True
     plain = caplan.plan(grid, start, target, "PATHP+D", inflate=inflate)
     change = result.metrics.distance - plain.metrics.distance
-    # The shading alone, timed like the field of task 1 (median of the same runs).
-    shades = []
-    for _ in range(max(1, runs)):
-        shades.append(
-            caplan.plan(grid, start, target, "PATHP+D+S", inflate=inflate).timings["shade"]
-        )
+    # The shading alone, as the core timed it in plans repeated as the field is below.
+    shades: list[float] = []
+
+    def shade() -> None:
+        timings = caplan.plan(grid, start, target, "PATHP+D+S", inflate=inflate).timings
+        shades.append(timings["shade"])
+
+    time_calls(shade, runs, warmup=0)
     _, field_timing = time_calls(lambda: caplan.goal_distance(grid, goal=bench.goal), runs)
     shade_median = statistics.median(shades)
     row.note = (
@@ -738,7 +767,7 @@ def _paper_pairs(grid: np.ndarray, seed: int) -> list[tuple[tuple[int, int], tup
     return [(run.start, run.goal) for run in compare(grid, pairs=PAPER_PAIRS, seed=seed).runs]
 
 
-def paper_rows(seed: int, runs: int) -> list[Row]:
+def paper_rows(seed: int, runs: int | Repeats) -> list[Row]:
     """Task 4: the paper's workload, 50 pairs × 3 variants on a 100 × 100 room map: in
     the core (one ``plan_many`` call), and ``caplan compare`` as a command, start-up
     of the interpreter included."""
@@ -904,14 +933,15 @@ class Report:
 def run_bench(
     sizes: Sequence[int] = DEFAULT_SIZES,
     peers: Sequence[str] = PEERS,
-    runs: int = 5,
+    runs: int | Repeats = 5,
     seed: int = 0,
     tasks: Sequence[str] = TASKS,
     memory: bool = True,
     progress: Callable[[str], None] | None = None,
 ) -> Report:
     """Run the tasks on the maps with the installed ``peers`` (the missing ones are
-    listed in the report, not errors)."""
+    listed in the report, not errors); ``runs`` says how often each is timed."""
+    repeats = Repeats.of(runs)
     unknown = [name for name in peers if name not in PEERS]
     if unknown:
         raise ValueError(f"unknown peers {unknown}; the peers are {', '.join(PEERS)}")
@@ -922,19 +952,20 @@ def run_bench(
     for bench in maps:
         if "field" in tasks:
             say(f"field {bench.name}")
-            rows += field_rows(bench, installed, runs, memory)
+            rows += field_rows(bench, installed, repeats, memory)
         if "route" in tasks:
             say(f"route {bench.name}")
-            rows += route_rows(bench, installed, runs, memory)
+            rows += route_rows(bench, installed, repeats, memory)
         if "ecr" in tasks:
             say(f"ecr {bench.name}")
-            rows += ecr_rows(bench, installed, runs, memory)
+            rows += ecr_rows(bench, installed, repeats, memory)
     if "paper" in tasks:
         say("paper workload")
-        rows += paper_rows(seed, runs)
+        rows += paper_rows(seed, repeats)
     settings = {
         "sizes": list(sizes),
-        "runs": runs,
+        "runs": repeats.runs,
+        "min_seconds": repeats.min_seconds,
         "seed": seed,
         "tasks": list(tasks),
         "peers": list(peers),
@@ -990,7 +1021,15 @@ def _ms(seconds: float | None) -> str:
     type=click.IntRange(min=1),
     default=5,
     show_default=True,
-    help="Timed runs per planner (after one warm-up).",
+    help="Timed runs per planner at least (after one warm-up).",
+)
+@click.option(
+    "--min-time",
+    type=click.FloatRange(min=0.0),
+    default=1.0,
+    show_default=True,
+    help="Seconds of timed calls per planner at least: fast calls run more often "
+    "(at most 1000 times).",
 )
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the maps and pairs.")
 @click.option(
@@ -1000,15 +1039,23 @@ def _ms(seconds: float | None) -> str:
 )
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of tables.")
 def bench(
-    sizes: str, peers: str, tasks: str, runs: int, seed: int, no_memory: bool, as_json: bool
+    sizes: str,
+    peers: str,
+    tasks: str,
+    runs: int,
+    min_time: float,
+    seed: int,
+    no_memory: bool,
+    as_json: bool,
 ) -> None:
     """Time caplan and the installed peer planners on the same seeded maps.
 
     Tasks: the exact goal-distance field (K_L 1, K_D 1.5), one route between opposite
     corners, the PATHP+D+S pipeline (what ECR costs) and the paper's workload (50 pairs
-    x 3 variants on a 100 x 100 room map). Times are medians of --runs calls after a
-    warm-up, reported only when the answers agree; the ratio is the fastest peer's
-    median over caplan's. Install the peers with `pip install caplan[bench]`.
+    x 3 variants on a 100 x 100 room map). Times are medians of at least --runs calls
+    and --min-time seconds after a warm-up, reported only when the answers agree; the
+    ratio is the fastest peer's median over caplan's. Install the peers with
+    `pip install caplan[bench]`.
     """
     from rich.console import Console
     from rich.table import Table
@@ -1023,7 +1070,7 @@ def bench(
     report = run_bench(
         chosen_sizes,
         chosen_peers,
-        runs,
+        Repeats(runs=runs, min_seconds=min_time),
         seed,
         chosen_tasks,
         memory=not no_memory,
@@ -1080,6 +1127,7 @@ __all__ = [
     "TASKS",
     "AgreementError",
     "BenchMap",
+    "Repeats",
     "Report",
     "Row",
     "Timing",

@@ -132,14 +132,63 @@ def test_without_peers_only_caplan_runs() -> None:
     assert bench.fastest_peer_ratios(report.rows) == []
 
 
+class _Clock:
+    """A stand-in for ``time.perf_counter`` that only the timed call moves on."""
+
+    def __init__(self, call_seconds: float) -> None:
+        self.now = 0.0
+        self.call_seconds = call_seconds
+        self.calls = 0
+
+    def __call__(self) -> float:
+        return self.now
+
+    def call(self) -> int:
+        self.now += self.call_seconds
+        self.calls += 1
+        return self.calls
+
+
+@pytest.mark.parametrize(
+    ("call_seconds", "repeats", "timed"),
+    [
+        (0.3, bench.Repeats(runs=2, min_seconds=1.0), 4),  # 4 calls fill the second
+        (2.0, bench.Repeats(runs=2, min_seconds=1.0), 2),  # slow calls: the count decides
+        (0.001, bench.Repeats(runs=5, min_seconds=1.0, max_runs=50), 50),  # capped
+        (0.001, bench.Repeats(runs=3), 3),
+    ],
+)
+def test_fast_calls_run_until_the_minimum_time(
+    monkeypatch: pytest.MonkeyPatch, call_seconds: float, repeats: bench.Repeats, timed: int
+) -> None:
+    clock = _Clock(call_seconds)
+    monkeypatch.setattr(bench.time, "perf_counter", clock)
+    result, timing = bench.time_calls(clock.call, repeats)
+    assert len(timing.runs) == timed
+    assert result == timed + 1  # one warm-up call, then the timed ones
+    assert timing.median == pytest.approx(call_seconds)
+
+
 def test_json_report_structure() -> None:
     result = CliRunner().invoke(
-        bench.bench, ["--sizes", str(SIZE), "--runs", "1", "--tasks", "field,route", "--json"]
+        bench.bench,
+        [
+            "--sizes",
+            str(SIZE),
+            "--runs",
+            "1",
+            "--min-time",
+            "0",
+            "--tasks",
+            "field,route",
+            "--json",
+        ],
     )
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert set(data) == {"machine", "settings", "peers", "results", "ratios", "field_time_exponent"}
     assert data["settings"]["sizes"] == [SIZE]
+    assert data["settings"]["runs"] == 1 and data["settings"]["min_seconds"] == 0
     assert set(data["peers"]) == {"installed", "missing"}
     assert {"cpu", "cores", "python", "numpy", "caplan", "peers"} <= set(data["machine"])
     for row in data["results"]:
