@@ -503,6 +503,10 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     let mut last_tick = 0usize;
     let mut stop_tick = None;
     loop {
+        if tick + BATCH > FieldBuffer::NARROW_TICKS {
+            // A wave this long (a GD of tens of thousands) needs `i32` ticks.
+            field.widen();
+        }
         let first_slot = tick % SLOTS;
         let group = first_slot / BATCH;
         let (near_first, far_first) = ((tick + near) % SLOTS, (tick + far) % SLOTS);
@@ -560,7 +564,7 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
             }
             settled_any |= any;
             settled_late |= arrived[BATCH - 1];
-            record_ticks(field.tile_mut(tile), arrived, tick);
+            field.record(tile, arrived, tick);
             // PAIR steps the held cells and the first tick's diagonally; the others
             // step each tick's.
             let mut diagonal_sources = arrived;
@@ -701,28 +705,6 @@ fn spread_to<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
 
 /// The four corner cells of a tile: only they step into the corner tiles.
 const TILE_CORNERS: u64 = 1 | 1 << 7 | 1 << 56 | 1 << 63;
-
-/// Records the ticks of a tile's cells settled by a batch: `arrived[k]` holds the
-/// cells of the batch's tick `first_tick + k`. Each cell keeps its tick plus one, so 0
-/// is a cell without a tick.
-#[inline]
-fn record_ticks<const BATCH: usize>(
-    cells: &mut [i32; 64],
-    arrived: [u64; BATCH],
-    first_tick: usize,
-) {
-    let later = if BATCH > 1 { arrived[BATCH - 1] } else { 0 };
-    let stored = i32::try_from(first_tick + 1).expect("fewer than 2^31 ticks");
-    let mut rest = arrived.iter().fold(0, |all, &bits| all | bits);
-    while rest != 0 {
-        // The lowest set bit is the cell's bit in the tile; its tick is the later one
-        // when that bit is set in `later` (no branch).
-        let bit = rest.trailing_zeros() as usize;
-        cells[bit] = stored + (later >> bit & 1) as i32;
-        // Clear the lowest set bit.
-        rest &= rest - 1;
-    }
-}
 
 /// Calls `write(cell)` with the row-major cell index of each set bit of word `index`.
 #[inline]
@@ -932,6 +914,47 @@ mod tests {
         diffuse_goal_distance(&lattice, &options)
             .unwrap()
             .into_values()
+    }
+
+    /// A serpentine corridor of `rows` rows of `width` cells with the goal at one end:
+    /// the GD grows by about `width` per row.
+    fn serpentine(width: usize, rows: usize) -> Lattice {
+        let mut text = String::new();
+        for row in 0..2 * rows - 1 {
+            let line: String = if row % 2 == 0 {
+                (0..width)
+                    .map(|x| if row == 0 && x == 0 { 'G' } else { '.' })
+                    .collect()
+            } else {
+                // A wall with the gap at the right end, then at the left one.
+                let gap = if row % 4 == 1 { width - 1 } else { 0 };
+                (0..width)
+                    .map(|x| if x == gap { '.' } else { '#' })
+                    .collect()
+            };
+            text.push_str(&line);
+            text.push('\n');
+        }
+        Lattice::from_ascii(&text).unwrap()
+    }
+
+    /// A wave whose clock passes 2^16 widens its ticks midway and keeps every GD:
+    /// equal to Dijkstra's, the farthest cell past 32,767 with costs 1 / 1.5.
+    #[test]
+    fn long_waves_widen_their_ticks() {
+        let lattice = serpentine(300, 120);
+        for corner_cutting in [true, false] {
+            let options = DiffusionOptions {
+                corner_cutting,
+                ..Default::default()
+            };
+            let wave = diffuse_goal_distance(&lattice, &options).unwrap();
+            let expected = dijkstra(&lattice, &options, lattice.goal().unwrap());
+            let farthest = wave.values().iter().copied().fold(0.0, f64::max);
+            assert!(farthest > 32_767.0, "the wave ends at {farthest}");
+            assert!(wave.steps > FieldBuffer::NARROW_TICKS);
+            assert_eq!(wave.values(), expected.values());
+        }
     }
 
     #[test]
