@@ -260,16 +260,18 @@ def time_calls(call: Callable[[], Any], runs: int | Repeats, warmup: int = 1) ->
     for _ in range(warmup):
         result = call()
     times: list[float] = []
+    timed = 0.0
     collecting = gc.isenabled()
     gc.collect()
     gc.disable()
     try:
         while len(times) < max(1, repeats.runs) or (
-            sum(times) < repeats.min_seconds and len(times) < repeats.max_runs
+            timed < repeats.min_seconds and len(times) < repeats.max_runs
         ):
             clock = time.perf_counter()
             result = call()
             times.append(time.perf_counter() - clock)
+            timed += times[-1]
     finally:
         if collecting:
             gc.enable()
@@ -1029,7 +1031,7 @@ def _ms(seconds: float | None) -> str:
     default=1.0,
     show_default=True,
     help="Seconds of timed calls per planner at least: fast calls run more often "
-    "(at most 1000 times).",
+    f"(at most {Repeats.max_runs} times).",
 )
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the maps and pairs.")
 @click.option(
