@@ -482,7 +482,7 @@ mod tests {
             prop_assert_eq!(route.map(|route| route.cells), expected.map(|route| route.cells));
             for (&got, &exact) in field.values().iter().zip(whole.values()) {
                 // Left out or above: never below the GD.
-                prop_assert!(got >= exact || !exact.is_finite() || got == exact);
+                prop_assert!(got >= exact, "{} below the GD {}", got, exact);
             }
         }
     }
