@@ -1,13 +1,14 @@
-//! An optimal 8-connected A* on the enlarged lattice, with PATHP+D's costs: the
+//! An optimal 8-connected A* on the enlarged lattice, with the variant's costs: the
 //! comparison the paper left for future work. It is not part of the CA model.
 
-use crate::bits::Direction;
+use crate::direction::Direction;
 use crate::error::Error;
+use crate::grid::Grid;
 use crate::lattice::{Lattice, Point};
 use crate::metrics::{measure, Metrics};
-use crate::planner::{map_lattice, PlanOptions, Variant};
+use crate::options::{Costs, PlanOptions};
 use crate::route::Route;
-use crate::rules::enlarge;
+use crate::variant::Variant;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
@@ -56,46 +57,29 @@ impl PartialOrd for Open {
     }
 }
 
-/// Octile distance with costs K_L / K_D: a lower bound of the cost of any path,
-/// and consistent (it changes by at most the cost of each move).
-fn octile(a: Point, b: Point, lateral: f64, diagonal: f64) -> f64 {
-    let (dx, dy) = (a.0.abs_diff(b.0) as f64, a.1.abs_diff(b.1) as f64);
-    let (short, long) = (dx.min(dy), dx.max(dy));
-    diagonal.min(2.0 * lateral) * short + lateral * (long - short)
-}
-
 /// Searches from the goal towards the start (so the closed cells' costs are goal
-/// distances, like the CA field) on the lattice after `options.inflate` enlargement
-/// steps, walls and obstacles distinct, no shading; costs K_L / K_D default to 1 / 1.5.
+/// distances, like the CA field) on the lattice of PATHP+D after `options.inflate`
+/// enlargement steps (walls and obstacles distinct, no shading), with the costs of
+/// `options` and the estimate [`Costs::estimate`] as heuristic: admissible and
+/// consistent for every positive cost pair, so the route is optimal.
 ///
 /// # Errors
-/// Those of [`map_lattice`], and [`Error::InvalidParameter`] for a cost that is not
-/// positive and finite.
+/// Those of [`Grid::lattice`], and [`Error::Parameter`] for a cost that is not positive
+/// and finite.
 pub fn astar(
-    width: usize,
-    height: usize,
-    cells: &[u8],
+    grid: &Grid<'_>,
     start: Point,
     goal: Point,
     options: &PlanOptions,
 ) -> Result<AStarPlan, Error> {
-    let lateral = options
-        .lateral_cost
-        .unwrap_or(Variant::PathpD.lateral_cost());
-    let diagonal = options
-        .diagonal_cost
-        .unwrap_or(Variant::PathpD.diagonal_cost());
-    for (name, cost) in [("kl", lateral), ("kd", diagonal)] {
-        if !(cost.is_finite() && cost > 0.0) {
-            return Err(Error::InvalidParameter(format!(
-                "{name} must be a positive finite cost, not {cost}"
-            )));
-        }
-    }
     let clock = Instant::now();
-    let mut lattice = map_lattice(width, height, cells, start, goal)?;
-    enlarge(&mut lattice, options.inflate);
+    let mut lattice = grid.lattice(Some(start), Some(goal))?;
+    let costs: Costs = options.costs()?;
+    Variant::PathpD.preprocess(&mut lattice, options.inflate);
     let enlarge_seconds = clock.elapsed().as_secs_f64();
+    let (width, height) = (grid.width(), grid.height());
+    let octile =
+        |from: Point, to: Point| costs.estimate(from.0.abs_diff(to.0), from.1.abs_diff(to.1));
 
     let clock = Instant::now();
     let mut g = vec![f64::INFINITY; width * height];
@@ -105,7 +89,7 @@ pub fn astar(
     let index = |(x, y): Point| y * width + x;
     g[index(goal)] = 0.0;
     heap.push(Open {
-        f: octile(goal, start, lateral, diagonal),
+        f: octile(goal, start),
         g: 0.0,
         cell: index(goal),
     });
@@ -125,13 +109,13 @@ pub fn astar(
                 continue;
             };
             let next_cell = index(next);
-            let step = if dir.is_diagonal() { diagonal } else { lateral };
+            let step = costs.of(dir);
             let candidate = cost + step;
             if !closed[next_cell] && candidate < g[next_cell] {
                 g[next_cell] = candidate;
                 towards_goal[next_cell] = cell;
                 heap.push(Open {
-                    f: candidate + octile(next, start, lateral, diagonal),
+                    f: candidate + octile(next, start),
                     g: candidate,
                     cell: next_cell,
                 });
@@ -149,7 +133,7 @@ pub fn astar(
     });
     let metrics = route
         .as_ref()
-        .map(|route| measure(route, lateral, diagonal, options.cell_size));
+        .map(|route| measure(route, costs, grid.cell_size()));
     let goal_distance = g
         .iter()
         .zip(&closed)
@@ -180,19 +164,11 @@ mod tests {
         for x in 18..28 {
             cells[8 * width + x] = 1;
         }
-        let options = PlanOptions::default();
+        let grid = Grid::new(width, height, &cells).unwrap();
+        let options = PlanOptions::of(Variant::PathpD);
         for (start, goal) in [((2, 10), (27, 10)), ((1, 1), (28, 18)), ((20, 4), (20, 12))] {
-            let found = astar(width, height, &cells, start, goal, &options).unwrap();
-            let ca = plan(
-                width,
-                height,
-                &cells,
-                start,
-                goal,
-                Variant::PathpD,
-                &options,
-            )
-            .unwrap();
+            let found = astar(&grid, start, goal, &options).unwrap();
+            let ca = plan(&grid, start, goal, &options).unwrap();
             let (a, b) = (found.metrics.unwrap(), ca.metrics.unwrap());
             assert_eq!(a.cost, b.cost, "{start:?} -> {goal:?}");
             let route = found.route.unwrap();
@@ -205,17 +181,27 @@ mod tests {
     #[test]
     fn unreachable_goal_has_no_route() {
         let cells = [0, 2, 0, 0, 2, 0];
+        let grid = Grid::new(3, 2, &cells).unwrap();
         let options = PlanOptions {
             inflate: 0,
             ..PlanOptions::default()
         };
-        let found = astar(3, 2, &cells, (0, 0), (2, 1), &options).unwrap();
+        let found = astar(&grid, (0, 0), (2, 1), &options).unwrap();
         assert!(found.route.is_none());
     }
 
     #[test]
-    fn heuristic_never_overestimates() {
-        assert_eq!(octile((0, 0), (3, 1), 1.0, 1.5), 3.5);
-        assert_eq!(octile((0, 0), (3, 3), 1.0, 3.0), 6.0);
+    fn diagonals_cheaper_than_laterals_keep_the_route_optimal() {
+        // A heuristic of octile form overestimates here (2.5 against 1.5).
+        let cells = [0, 0, 0, 2, 0, 0, 0, 0];
+        let grid = Grid::new(4, 2, &cells).unwrap();
+        let options = PlanOptions {
+            inflate: 0,
+            lateral_cost: Some(1.0),
+            diagonal_cost: Some(0.5),
+            ..PlanOptions::default()
+        };
+        let found = astar(&grid, (0, 0), (3, 1), &options).unwrap();
+        assert_eq!(found.metrics.unwrap().cost, 1.5);
     }
 }

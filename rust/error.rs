@@ -1,6 +1,26 @@
 //! The crate's error type. No route is not an error: it is `Option<Route>`.
 
+use crate::state::CellState;
+use std::fmt;
 use thiserror::Error;
+
+/// Which endpoint of a plan an error is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Endpoint {
+    /// The robot's cell.
+    Start,
+    /// The target cell.
+    Goal,
+}
+
+impl fmt::Display for Endpoint {
+    fn fmt(&self, formatter: &mut fmt::Formatter<'_>) -> fmt::Result {
+        formatter.write_str(match self {
+            Endpoint::Start => "start",
+            Endpoint::Goal => "goal",
+        })
+    }
+}
 
 /// Everything bad input can cause; nothing input can do panics instead.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -33,34 +53,28 @@ pub enum Error {
     /// An endpoint lies outside the lattice.
     #[error("{endpoint} ({x}, {y}) is outside the {width} x {height} map")]
     OutOfBounds {
-        /// `start` or `goal`.
-        endpoint: &'static str,
+        /// The endpoint.
+        endpoint: Endpoint,
         /// Column asked for.
-        x: i64,
+        x: i128,
         /// Row asked for.
-        y: i64,
+        y: i128,
         /// Columns of the map.
         width: usize,
         /// Rows of the map.
         height: usize,
     },
     /// An endpoint lies on a wall or an obstacle.
-    #[error("{endpoint} ({x}, {y}) is on {state} cell")]
+    #[error("{endpoint} ({x}, {y}) is on {} cell", article(*state))]
     Blocked {
-        /// `start` or `goal`.
-        endpoint: &'static str,
+        /// The endpoint.
+        endpoint: Endpoint,
         /// Column.
         x: usize,
         /// Row.
         y: usize,
-        /// `a wall` or `an obstacle`.
-        state: &'static str,
-    },
-    /// A fixed-point iteration exceeded its cap.
-    #[error("the rule did not converge within {iterations} iterations")]
-    NoConvergence {
-        /// Iterations run.
-        iterations: usize,
+        /// The blocked state of the cell.
+        state: CellState,
     },
     /// A variant name that is not one of the variants or their aliases.
     #[error("unknown variant {name:?}; valid variants: {valid}")]
@@ -72,5 +86,17 @@ pub enum Error {
     },
     /// A parameter out of its range (a cost that is not positive and finite, …).
     #[error("{0}")]
-    InvalidParameter(String),
+    Parameter(String),
+}
+
+/// `a wall`, `an obstacle`, … for messages.
+fn article(state: CellState) -> &'static str {
+    match state {
+        CellState::Wall => "a wall",
+        CellState::Obstacle => "an obstacle",
+        CellState::VirtualWall => "a virtual wall",
+        CellState::VirtualObstacle => "a virtual obstacle",
+        CellState::Shaded => "a shaded",
+        CellState::Free | CellState::Start | CellState::Goal => "a free",
+    }
 }

@@ -1,203 +1,17 @@
-//! The CA lattice (SPEC §1): cell states stored as bit planes of `u64` words per row.
+//! The CA lattice (docs/model.md §1): cell states stored as bit planes of `u64` words per row.
 //!
 //! Bit `x % 64` of word `x / 64` in row `y` is cell `(x, y)`. Bits past the last
 //! column (the *padding*) are always 0, so word-wise boolean operations never
 //! invent cells outside the map.
 
-use crate::bits::Direction;
+use crate::bits::{for_each_one, BitPlane};
+use crate::direction::Direction;
 use crate::error::Error;
+pub use crate::state::CellState;
 use std::fmt;
 
 /// A public point `(x, y)`: x the column, y the row, origin at the top-left cell.
 pub type Point = (usize, usize);
-
-/// The eight cell states of SPEC §1 with their public codes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[repr(u8)]
-pub enum CellState {
-    /// Open floor.
-    Free = 0,
-    /// Room wall of the map.
-    Wall = 1,
-    /// Internal obstacle of the map.
-    Obstacle = 2,
-    /// Free cell blocked by wall enlargement (WE).
-    VirtualWall = 3,
-    /// Free cell blocked by obstacle enlargement (OE).
-    VirtualObstacle = 4,
-    /// The robot's cell.
-    Start = 5,
-    /// The target cell.
-    Goal = 6,
-    /// Free cell blocked by concave-region shading (ECR); behaves as a virtual obstacle.
-    Shaded = 7,
-}
-
-impl CellState {
-    /// The public code of the state (SPEC §1).
-    pub fn code(self) -> u8 {
-        self as u8
-    }
-
-    /// The state with a public code, if the code is one of 0..=7.
-    pub fn from_code(code: u8) -> Option<CellState> {
-        Some(match code {
-            0 => CellState::Free,
-            1 => CellState::Wall,
-            2 => CellState::Obstacle,
-            3 => CellState::VirtualWall,
-            4 => CellState::VirtualObstacle,
-            5 => CellState::Start,
-            6 => CellState::Goal,
-            7 => CellState::Shaded,
-            _ => return None,
-        })
-    }
-
-    /// The character of the ASCII form used by tests and `Debug`.
-    pub fn to_ascii(self) -> char {
-        match self {
-            CellState::Free => '.',
-            CellState::Wall => 'W',
-            CellState::Obstacle => '#',
-            CellState::VirtualWall => 'w',
-            CellState::VirtualObstacle => 'o',
-            CellState::Start => 'S',
-            CellState::Goal => 'G',
-            CellState::Shaded => '+',
-        }
-    }
-
-    /// The state of an ASCII character, if it is one of `. W # w o S G +`.
-    pub fn from_ascii(character: char) -> Option<CellState> {
-        Some(match character {
-            '.' => CellState::Free,
-            'W' => CellState::Wall,
-            '#' => CellState::Obstacle,
-            'w' => CellState::VirtualWall,
-            'o' => CellState::VirtualObstacle,
-            'S' => CellState::Start,
-            'G' => CellState::Goal,
-            '+' => CellState::Shaded,
-            _ => return None,
-        })
-    }
-
-    /// Free, start and goal cells can be entered by the robot.
-    pub fn is_traversable(self) -> bool {
-        matches!(self, CellState::Free | CellState::Start | CellState::Goal)
-    }
-}
-
-/// One boolean per cell, packed in `u64` words per row; padding bits are 0.
-#[derive(Clone, PartialEq, Eq)]
-pub struct BitPlane {
-    width: usize,
-    height: usize,
-    words_per_row: usize,
-    words: Vec<u64>,
-}
-
-impl BitPlane {
-    /// An all-false plane.
-    pub fn new(width: usize, height: usize) -> BitPlane {
-        let words_per_row = width.div_ceil(64);
-        BitPlane {
-            width,
-            height,
-            words_per_row,
-            words: vec![0; words_per_row * height],
-        }
-    }
-
-    /// Columns.
-    pub fn width(&self) -> usize {
-        self.width
-    }
-
-    /// Rows.
-    pub fn height(&self) -> usize {
-        self.height
-    }
-
-    /// Words in each row.
-    pub fn words_per_row(&self) -> usize {
-        self.words_per_row
-    }
-
-    /// The valid (non-padding) bits of word `word` of any row.
-    #[inline]
-    pub fn valid_mask(&self, word: usize) -> u64 {
-        let tail = self.width % 64;
-        if word + 1 == self.words_per_row && tail != 0 {
-            (1u64 << tail) - 1
-        } else {
-            !0
-        }
-    }
-
-    /// All words, row after row.
-    pub fn words(&self) -> &[u64] {
-        &self.words
-    }
-
-    /// All words, mutable; callers keep the padding bits 0.
-    pub fn words_mut(&mut self) -> &mut [u64] {
-        &mut self.words
-    }
-
-    /// The words of row `y`.
-    pub fn row(&self, y: usize) -> &[u64] {
-        &self.words[y * self.words_per_row..(y + 1) * self.words_per_row]
-    }
-
-    /// The cell `(x, y)`.
-    #[inline]
-    pub fn get(&self, x: usize, y: usize) -> bool {
-        debug_assert!(x < self.width && y < self.height);
-        self.words[y * self.words_per_row + x / 64] >> (x % 64) & 1 == 1
-    }
-
-    /// Sets the cell `(x, y)`.
-    #[inline]
-    pub fn set(&mut self, x: usize, y: usize, value: bool) {
-        debug_assert!(x < self.width && y < self.height);
-        let word = &mut self.words[y * self.words_per_row + x / 64];
-        let bit = 1u64 << (x % 64);
-        if value {
-            *word |= bit;
-        } else {
-            *word &= !bit;
-        }
-    }
-
-    /// Number of true cells.
-    pub fn count_ones(&self) -> usize {
-        self.words
-            .iter()
-            .map(|word| word.count_ones() as usize)
-            .sum()
-    }
-
-    /// True when the padding bits of every row are 0.
-    pub fn padding_is_clear(&self) -> bool {
-        let last = self.words_per_row.saturating_sub(1);
-        let mask = self.valid_mask(last);
-        (0..self.height).all(|y| self.words[y * self.words_per_row + last] & !mask == 0)
-    }
-}
-
-impl fmt::Debug for BitPlane {
-    fn fmt(&self, formatter: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for y in 0..self.height {
-            let line: String = (0..self.width)
-                .map(|x| if self.get(x, y) { '1' } else { '0' })
-                .collect();
-            writeln!(formatter, "{line}")?;
-        }
-        Ok(())
-    }
-}
 
 /// The lattice: one bit plane per blocked state, plus the start and goal cells.
 ///
@@ -222,7 +36,7 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// An all-free lattice whose outside behaves as wall (SPEC §0).
+    /// An all-free lattice whose outside behaves as wall (docs/model.md §0).
     pub fn new(width: usize, height: usize) -> Lattice {
         let plane = BitPlane::new(width, height);
         Lattice {
@@ -239,12 +53,12 @@ impl Lattice {
         }
     }
 
-    /// A lattice from row-major state codes (`cells[y * width + x]`, SPEC §1 codes 0..=7,
+    /// A lattice from row-major state codes (`cells[y * width + x]`, docs/model.md §1 codes 0..=7,
     /// at most one start 5 and one goal 6).
     ///
     /// # Errors
     /// [`Error::EmptyMap`], [`Error::ShapeMismatch`], [`Error::BadCellValue`] for an
-    /// unknown code, [`Error::InvalidParameter`] for a second start or goal.
+    /// unknown code, [`Error::Parameter`] for a second start or goal.
     pub fn from_codes(width: usize, height: usize, cells: &[u8]) -> Result<Lattice, Error> {
         check_cells(width, height, cells, 7)?;
         let [wall, obstacle, virtual_wall, virtual_obstacle, shaded, starts, goals] =
@@ -254,9 +68,7 @@ impl Lattice {
         (lattice.virtual_wall, lattice.virtual_obstacle) = (virtual_wall, virtual_obstacle);
         for (plane, what) in [(&starts, "start"), (&goals, "goal")] {
             if plane.count_ones() > 1 {
-                return Err(Error::InvalidParameter(format!(
-                    "more than one {what} cell"
-                )));
+                return Err(Error::Parameter(format!("more than one {what} cell")));
             }
             let mut found = None;
             for_each_one(plane, |x, y| found = Some((x, y)));
@@ -273,7 +85,7 @@ impl Lattice {
     /// and surrounding spaces are ignored).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for ragged rows or unknown characters.
+    /// [`Error::Parameter`] for ragged rows or unknown characters.
     pub fn from_ascii(text: &str) -> Result<Lattice, Error> {
         let rows: Vec<&str> = text
             .lines()
@@ -282,13 +94,13 @@ impl Lattice {
             .collect();
         let width = rows.first().map_or(0, |row| row.chars().count());
         if rows.iter().any(|row| row.chars().count() != width) {
-            return Err(Error::InvalidParameter("ragged ASCII lattice".into()));
+            return Err(Error::Parameter("ragged ASCII lattice".into()));
         }
         let mut codes = Vec::with_capacity(width * rows.len());
         for row in &rows {
             for character in row.chars() {
                 let state = CellState::from_ascii(character).ok_or_else(|| {
-                    Error::InvalidParameter(format!("unknown lattice character {character:?}"))
+                    Error::Parameter(format!("unknown lattice character {character:?}"))
                 })?;
                 codes.push(state.code());
             }
@@ -321,22 +133,17 @@ impl Lattice {
         self.start = Some(point);
     }
 
-    /// Removes the start (a field without a route to plan).
-    pub(crate) fn clear_start(&mut self) {
-        self.start = None;
-    }
-
     /// Places the goal; the cell must be free or already the goal.
     pub(crate) fn set_goal(&mut self, point: Point) {
         self.goal = Some(point);
     }
 
-    /// The state cells outside the lattice behave as (wall, SPEC §0).
+    /// The state cells outside the lattice behave as (wall, docs/model.md §0).
     pub fn outside(&self) -> CellState {
         self.outside
     }
 
-    /// The earlier model's single blocked state (SPEC §6, PATHP): walls become
+    /// The earlier model's single blocked state (docs/model.md §6, PATHP): walls become
     /// obstacles, and the outside behaves as obstacle too.
     pub fn merge_walls_into_obstacles(&mut self) {
         for (obstacle, wall) in self
@@ -381,7 +188,7 @@ impl Lattice {
         }
     }
 
-    /// Row-major SPEC §1 codes of every cell.
+    /// Row-major docs/model.md §1 codes of every cell.
     pub fn codes(&self) -> Vec<u8> {
         let mut codes = vec![CellState::Free.code(); self.width * self.height];
         let planes = [
@@ -429,20 +236,20 @@ impl Lattice {
     /// Word index `index` (row-major over all rows) of the blocked cells.
     #[inline]
     pub(crate) fn blocked_word(&self, index: usize) -> u64 {
-        self.wall.words[index]
-            | self.obstacle.words[index]
-            | self.virtual_wall.words[index]
-            | self.virtual_obstacle.words[index]
-            | self.shaded.words[index]
+        self.wall.words()[index]
+            | self.obstacle.words()[index]
+            | self.virtual_wall.words()[index]
+            | self.virtual_obstacle.words()[index]
+            | self.shaded.words()[index]
     }
 
     /// The traversable cells (free, start, goal).
     pub fn traversable(&self) -> BitPlane {
         let mut plane = BitPlane::new(self.width, self.height);
-        let words_per_row = plane.words_per_row;
-        for index in 0..plane.words.len() {
-            plane.words[index] =
-                !self.blocked_word(index) & plane.valid_mask(index % words_per_row);
+        let words_per_row = plane.words_per_row();
+        for index in 0..plane.words().len() {
+            let valid = plane.valid_mask(index % words_per_row);
+            plane.words_mut()[index] = !self.blocked_word(index) & valid;
         }
         plane
     }
@@ -450,7 +257,7 @@ impl Lattice {
     /// Whether cell `(x, y)` is traversable.
     #[inline]
     pub fn is_traversable(&self, x: usize, y: usize) -> bool {
-        let index = y * self.wall.words_per_row + x / 64;
+        let index = y * self.wall.words_per_row() + x / 64;
         self.blocked_word(index) >> (x % 64) & 1 == 0
     }
 }
@@ -481,20 +288,6 @@ impl Lattice {
 impl fmt::Debug for Lattice {
     fn fmt(&self, formatter: &mut fmt::Formatter<'_>) -> fmt::Result {
         formatter.write_str(&self.to_ascii())
-    }
-}
-
-/// Calls `visit(x, y)` for every true cell of the plane, row by row.
-pub fn for_each_one(plane: &BitPlane, mut visit: impl FnMut(usize, usize)) {
-    for y in 0..plane.height {
-        for (word_index, &word) in plane.row(y).iter().enumerate() {
-            let mut bits = word;
-            while bits != 0 {
-                let bit = bits.trailing_zeros() as usize;
-                visit(word_index * 64 + bit, y);
-                bits &= bits - 1;
-            }
-        }
     }
 }
 

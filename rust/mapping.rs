@@ -1,21 +1,22 @@
 //! Map preprocessing for formats without a wall class (scans, greyscale images,
-//! Moving AI maps): which blocked cells are walls.
+//! Moving AI maps): which blocked cells are walls (docs/model.md §11).
 
-use crate::bits::Direction;
+use crate::direction::Direction;
+use crate::grid::Grid;
 
 /// The map with every blocked region (8-connected cells of code 1 or 2) that touches
 /// the map's border turned into walls (1); other blocked cells become obstacles (2).
 /// ECR then shades only internal obstacles, as on maps drawn with walls.
 ///
 /// ```
-/// use caplan::mapping::border_walls;
+/// use caplan::{mapping::border_walls, Grid};
 /// let cells = [2, 2, 0, 0, 0, 0, 0, 2, 0];
-/// assert_eq!(border_walls(3, 3, &cells), vec![1, 1, 0, 0, 0, 0, 0, 1, 0]);
+/// assert_eq!(border_walls(&Grid::new(3, 3, &cells).unwrap()), vec![1, 1, 0, 0, 0, 0, 0, 1, 0]);
 /// let inner = [0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0];
-/// assert_eq!(border_walls(4, 4, &inner)[5], 2);
+/// assert_eq!(border_walls(&Grid::new(4, 4, &inner).unwrap())[5], 2);
 /// ```
-pub fn border_walls(width: usize, height: usize, cells: &[u8]) -> Vec<u8> {
-    debug_assert_eq!(cells.len(), width * height);
+pub fn border_walls(grid: &Grid<'_>) -> Vec<u8> {
+    let (width, height, cells) = (grid.width(), grid.height(), grid.cells());
     let blocked = |cell: usize| cells[cell] == 1 || cells[cell] == 2;
     let mut out: Vec<u8> = cells
         .iter()

@@ -1,5 +1,6 @@
-//! SPEC §7: the measures of a route.
+//! The measures of a route (docs/model.md §7).
 
+use crate::options::Costs;
 use crate::route::Route;
 
 /// Measures of one route.
@@ -23,16 +24,16 @@ pub struct Metrics {
     pub turning_deg: f64,
 }
 
-/// Measures a route planned with costs K_L / K_D on cells of `cell_size` metres (1 for
-/// lengths in cells).
+/// Measures a route planned with `costs` on cells of `cell_size` metres (1 for lengths
+/// in cells).
 ///
 /// ```
-/// use caplan::{measure, Route};
+/// use caplan::{measure, Costs, Route};
 /// let route = Route { cells: vec![(0, 0), (1, 0), (2, 1), (3, 2)] };
-/// let metrics = measure(&route, 1.0, 1.5, 1.0);
+/// let metrics = measure(&route, Costs::default(), 1.0);
 /// assert_eq!((metrics.distance, metrics.rotations, metrics.turning_deg), (4.0, 1, 45.0));
 /// ```
-pub fn measure(route: &Route, lateral_cost: f64, diagonal_cost: f64, cell_size: f64) -> Metrics {
+pub fn measure(route: &Route, costs: Costs, cell_size: f64) -> Metrics {
     let mut metrics = Metrics::default();
     let mut heading: Option<i64> = None;
     for pair in route.cells.windows(2) {
@@ -68,7 +69,7 @@ pub fn measure(route: &Route, lateral_cost: f64, diagonal_cost: f64, cell_size: 
     let (lateral, diagonal) = (metrics.lateral as f64, metrics.diagonal as f64);
     metrics.moves = metrics.lateral + metrics.diagonal;
     metrics.distance = lateral + 1.5 * diagonal;
-    metrics.cost = lateral * lateral_cost + diagonal * diagonal_cost;
+    metrics.cost = lateral * costs.lateral() + diagonal * costs.diagonal();
     metrics.length = (lateral + diagonal * std::f64::consts::SQRT_2) * cell_size;
     metrics
 }
@@ -82,7 +83,7 @@ mod tests {
         let route = Route {
             cells: vec![(0, 0), (1, 0), (0, 0)],
         };
-        let metrics = measure(&route, 1.0, 1.0, 0.07);
+        let metrics = measure(&route, Costs::new(1.0, 1.0).unwrap(), 0.07);
         assert_eq!((metrics.rotations, metrics.turning_deg), (1, 180.0));
         assert!((metrics.length - 0.14).abs() < 1e-12);
     }
@@ -93,8 +94,7 @@ mod tests {
             &Route {
                 cells: vec![(3, 3)],
             },
-            1.0,
-            1.5,
+            Costs::default(),
             1.0,
         );
         assert_eq!(metrics, Metrics::default());
@@ -105,7 +105,7 @@ mod tests {
         let route = Route {
             cells: (0..5).map(|i| (i, i)).collect(),
         };
-        let metrics = measure(&route, 1.0, 1.5, 1.0);
+        let metrics = measure(&route, Costs::default(), 1.0);
         assert_eq!(
             (metrics.rotations, metrics.diagonal, metrics.cost),
             (0, 4, 6.0)

@@ -1,10 +1,10 @@
-//! Phase 4 (SPEC §5): the route descends the goal distance from the start to the goal.
+//! Phase 4 (docs/model.md §5): the route descends the goal distance from the start to the goal.
 
-use crate::bits::Direction;
 use crate::diffusion::{DiffusionOptions, DistanceField};
+use crate::direction::Direction;
 use crate::lattice::{Lattice, Point};
 
-/// The tie order of SPEC §5 step 4.
+/// The tie order of the route's last rule (docs/model.md §5).
 const TIE_ORDER: [Direction; 8] = [
     Direction::NW,
     Direction::W,
@@ -21,6 +21,12 @@ const TIE_ORDER: [Direction; 8] = [
 pub struct Route {
     /// The cells, start first, goal last.
     pub cells: Vec<Point>,
+}
+
+impl AsRef<[Point]> for Route {
+    fn as_ref(&self) -> &[Point] {
+        &self.cells
+    }
 }
 
 /// Relative tolerance for equal GDs: Dijkstra sums of irrational costs may differ in
@@ -117,10 +123,7 @@ mod tests {
     fn unit_costs_break_ties_by_distance_to_goal() {
         // With 1/1 costs every first step east, north-east or south-east is on a cheapest
         // path; the one nearest the goal wins.
-        let options = DiffusionOptions {
-            diagonal_cost: 1.0,
-            ..Default::default()
-        };
+        let options = DiffusionOptions::exact(crate::Costs::new(1.0, 1.0).unwrap());
         let cells = route(".....\nS...G\n.....", options).unwrap();
         assert_eq!(cells, vec![(0, 1), (1, 1), (2, 1), (3, 1), (4, 1)]);
     }
@@ -134,10 +137,7 @@ mod tests {
     #[test]
     fn tie_order_decides_between_equal_candidates() {
         // Goal straight below: W-side and E-side detours are symmetric; NW/W/SW come first.
-        let options = DiffusionOptions {
-            diagonal_cost: 1.0,
-            ..Default::default()
-        };
+        let options = DiffusionOptions::exact(crate::Costs::new(1.0, 1.0).unwrap());
         let cells = route("...\n.S.\n.#.\n.G.", options).unwrap();
         assert_eq!(cells, vec![(1, 1), (0, 2), (1, 3)]);
     }

@@ -1,12 +1,13 @@
 //! Frames of a plan for animations: the lattice after each enlargement and ECR step,
 //! the diffusion wave, and the route being built, as the paper's figures show them.
 
-use crate::bits::Direction;
+use crate::direction::Direction;
 use crate::error::Error;
-use crate::lattice::Lattice;
-use crate::planner::{map_lattice, plan, Plan, PlanOptions, Variant};
-use crate::rules::{enlarge, shade_concave_observed};
-use crate::Point;
+use crate::grid::Grid;
+use crate::lattice::{Lattice, Point};
+use crate::options::{Diffusion, PlanOptions};
+use crate::planner::{plan_observed, Plan};
+use crate::variant::Stage;
 use std::collections::VecDeque;
 
 /// Frame code of a cell whose GD was set by a lateral update (GDLS) in this frame.
@@ -18,7 +19,7 @@ pub const HAS_DISTANCE: u8 = 10;
 /// Frame code of a route cell.
 pub const ROUTE_CELL: u8 = 11;
 
-/// One picture of the run: SPEC §1 codes plus the frame codes above.
+/// One picture of the run: docs/model.md §1 codes plus the frame codes above.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
     /// What the frame shows, e.g. `"shade 3"`.
@@ -28,46 +29,29 @@ pub struct Frame {
 }
 
 /// Plans like [`plan`] and records at most about `max_frames` frames of it: the map,
-/// each enlargement step, each ECR step, the diffusion wave and the route. Steps are
-/// grouped when a phase has more steps than its share of frames.
+/// each enlargement step, each ECR step (observed as the plan runs them), the diffusion
+/// wave and the route. Steps are grouped when a phase has more steps than its share of
+/// frames.
 ///
 /// # Errors
 /// Those of [`plan`].
-#[allow(clippy::too_many_arguments)] // mirrors plan() plus the frame budget
 pub fn trace_plan(
-    width: usize,
-    height: usize,
-    cells: &[u8],
-    start: Point,
-    goal: Point,
-    variant: Variant,
+    grid: &Grid<'_>,
+    (start, goal): (Point, Point),
     options: &PlanOptions,
     max_frames: usize,
 ) -> Result<(Plan, Vec<Frame>), Error> {
-    let result = plan(width, height, cells, start, goal, variant, options)?;
     let budget = max_frames.max(8);
-    let mut frames = Vec::new();
-
-    let mut lattice = map_lattice(width, height, cells, start, goal)?;
-    if variant.merges_walls() {
-        lattice.merge_walls_into_obstacles();
-    }
-    frames.push(frame("map".into(), &lattice));
-    for step in 1..=options.inflate {
-        if enlarge(&mut lattice, 1).steps == 0 {
-            break;
-        }
-        frames.push(frame(format!("enlarge {step}"), &lattice));
-    }
-    if variant.shades() {
-        let mut shade_frames = Vec::new();
-        shade_concave_observed(&mut lattice, |state| {
-            shade_frames.push(frame(format!("shade {}", shade_frames.len() + 1), state));
-        });
-        frames.extend(thin(shade_frames, budget / 4));
-        if result.shading_dropped {
-            frames.push(frame("shading dropped".into(), &result.lattice));
-        }
+    let (mut frames, mut shade_frames) = (Vec::new(), Vec::new());
+    let result = plan_observed(grid, start, goal, options, |stage, lattice| match stage {
+        Stage::Map => frames.push(frame("map".into(), lattice)),
+        Stage::Enlarge(step) => frames.push(frame(format!("enlarge {step}"), lattice)),
+        Stage::Enlarged => {}
+        Stage::Shade(step) => shade_frames.push(frame(format!("shade {step}"), lattice)),
+    })?;
+    frames.extend(thin(shade_frames, budget / 4));
+    if result.shading_dropped {
+        frames.push(frame("shading dropped".into(), &result.lattice));
     }
     let route_share = budget / 8;
     let wave_share = budget.saturating_sub(frames.len() + route_share + 1).max(1);
@@ -104,9 +88,8 @@ fn wave_frames(result: &Plan, options: &PlanOptions, limit: usize) -> Vec<Frame>
     let lattice = &result.lattice;
     let field = &result.field;
     let (width, height) = (lattice.width(), lattice.height());
-    let lateral_cost = options
-        .lateral_cost
-        .unwrap_or(result.variant.lateral_cost());
+    let lateral_cost = options.costs().map_or(1.0, |costs| costs.lateral());
+    let literal = options.diffusion == Diffusion::Literal;
     let steps = diffusion_steps(result, options);
     let last = steps
         .iter()
@@ -129,7 +112,7 @@ fn wave_frames(result: &Plan, options: &PlanOptions, limit: usize) -> Vec<Frame>
                     .step((x, y), dir, options.corner_cutting)
                     .is_some_and(|(nx, ny)| {
                         let there = field.get(nx, ny);
-                        if options.literal {
+                        if literal {
                             steps[ny * width + nx] < steps[cell]
                         } else {
                             (there + lateral_cost - here).abs() <= 1e-9 * here.max(1.0)
@@ -174,7 +157,7 @@ fn diffusion_steps(result: &Plan, options: &PlanOptions) -> Vec<usize> {
     let field = &result.field;
     let width = lattice.width();
     let mut steps = vec![usize::MAX; field.values().len()];
-    if options.literal {
+    if options.diffusion == Diffusion::Literal {
         let Some(goal) = lattice.goal() else {
             return steps;
         };
@@ -256,17 +239,8 @@ mod tests {
             inflate: 1,
             ..PlanOptions::default()
         };
-        let (result, frames) = trace_plan(
-            width,
-            height,
-            &cells,
-            (1, 1),
-            (14, 10),
-            Variant::PathpDS,
-            &options,
-            100,
-        )
-        .unwrap();
+        let grid = Grid::new(width, height, &cells).unwrap();
+        let (result, frames) = trace_plan(&grid, ((1, 1), (14, 10)), &options, 100).unwrap();
         assert!(result.route.is_some());
         assert_eq!(frames[0].label, "map");
         assert_eq!(frames[1].label, "enlarge 1");

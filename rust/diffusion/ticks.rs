@@ -238,7 +238,7 @@ fn record_ticks<T: Tick, const BATCH: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::BitPlane;
+    use crate::bits::BitPlane;
 
     fn filled(width: usize, height: usize) -> BitPlane {
         let mut plane = BitPlane::new(width, height);

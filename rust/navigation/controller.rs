@@ -74,7 +74,7 @@ impl Controller {
     /// Checks every parameter, the speeds against the robot's top wheel speed.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the bad parameter.
+    /// [`Error::Parameter`] naming the bad parameter.
     pub fn validate(&self, robot: &Robot) -> Result<(), Error> {
         let values = [
             ("drive speed", self.drive_speed),
@@ -89,7 +89,7 @@ impl Controller {
         ];
         for (name, value) in values {
             if !(value.is_finite() && value > 0.0) {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "the controller's {name} must be a positive finite number, not {value}"
                 )));
             }
@@ -99,21 +99,21 @@ impl Controller {
             ("turn speed", self.turn_speed),
         ] {
             if value > robot.max_wheel_speed {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "the {name} {value} rad/s exceeds the robot's top wheel speed {} rad/s",
                     robot.max_wheel_speed
                 )));
             }
         }
         if self.turn_tolerance > self.turn_threshold {
-            return Err(Error::InvalidParameter(format!(
+            return Err(Error::Parameter(format!(
                 "the turn tolerance ({}°) must not exceed the turn threshold ({}°)",
                 self.turn_tolerance.to_degrees(),
                 self.turn_threshold.to_degrees()
             )));
         }
         if self.lateral_tolerance < self.position_tolerance {
-            return Err(Error::InvalidParameter(
+            return Err(Error::Parameter(
                 "the lateral tolerance must not be below the position tolerance".to_string(),
             ));
         }

@@ -16,9 +16,11 @@ use super::controller::{Command, Driver, Step};
 use super::robot::{arc_step, Pose};
 use super::{centre, Options, PlanRecord};
 use crate::error::Error;
+use crate::grid::Grid;
 use crate::lattice::Point;
 use crate::metrics::Metrics;
-use crate::planner::{map_lattice, plan, PlanOptions};
+use crate::options::{Diffusion, PlanOptions};
+use crate::planner::plan;
 
 /// Arrivals allowed within one control period before the navigator declares itself
 /// stuck (a route whose every next cell is already reached cannot be driven).
@@ -74,6 +76,7 @@ pub struct Navigator {
     width: usize,
     height: usize,
     cells: Vec<u8>,
+    cell_size: f64,
     goal: Point,
     options: Options,
     odometry: Odometry,
@@ -94,49 +97,42 @@ pub struct Navigator {
 }
 
 impl Navigator {
-    /// Plans the route from `start` to `goal` on a map of `width` × `height` row-major
-    /// cells (0 free, 1 wall, 2 obstacle), or takes `options.route`, and stands at the
-    /// start cell's centre facing `options.heading` (default: the route's first move).
-    /// Of `options` it uses the variant, the planner's options (the cell size too), the
-    /// robot, the controller, the route and the heading.
+    /// Plans the route from `start` to `goal` on `grid` (whose cell size is the
+    /// world's), or takes `options.route`, and stands at the start cell's centre facing
+    /// `options.heading` (default: the route's first move). Of `options` it uses the
+    /// planner's options, the robot, the controller, the route and the heading.
     ///
     /// # Errors
-    /// Those of [`crate::planner::plan`], and [`Error::InvalidParameter`] for a given
-    /// route that does not run from the start to the goal inside the map, or a bad
-    /// robot, controller, cell size or heading. No route is not an error: the
-    /// navigator is then done ([`Finish::NoRoute`]).
+    /// Those of [`crate::planner::plan`], and [`Error::Parameter`] for a given route
+    /// that does not run from the start to the goal inside the map, or a bad robot,
+    /// controller or heading. No route is not an error: the navigator is then done
+    /// ([`Finish::NoRoute`]).
     pub fn new(
-        width: usize,
-        height: usize,
-        cells: &[u8],
+        grid: &Grid<'_>,
         start: Point,
         goal: Point,
         options: &Options,
     ) -> Result<Navigator, Error> {
-        map_lattice(width, height, cells, start, goal)?;
+        grid.lattice(Some(start), Some(goal))?;
+        options.plan.costs()?;
         options.robot.validate()?;
         options.controller.validate(&options.robot)?;
-        let size = options.plan.cell_size;
-        if !(size.is_finite() && size > 0.0) {
-            return Err(Error::InvalidParameter(format!(
-                "cell size must be a positive finite number of metres, not {size}"
-            )));
-        }
+        let (width, height, size) = (grid.width(), grid.height(), grid.cell_size());
         if let Some(heading) = options.heading {
             if !heading.is_finite() {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "the heading must be finite, not {heading}"
                 )));
             }
         }
         if let Some(route) = &options.route {
             if route.first() != Some(&start) || route.last() != Some(&goal) {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "a given route must begin at the start {start:?} and end at the goal {goal:?}"
                 )));
             }
             if let Some(cell) = route.iter().find(|c| c.0 >= width || c.1 >= height) {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "the route's cell {cell:?} is outside the {width} x {height} map"
                 )));
             }
@@ -145,7 +141,8 @@ impl Navigator {
         let mut navigator = Navigator {
             width,
             height,
-            cells: cells.to_vec(),
+            cells: grid.cells().to_vec(),
+            cell_size: size,
             goal,
             options: options.clone(),
             odometry: Odometry {
@@ -270,7 +267,7 @@ impl Navigator {
             return Ok(());
         };
         if at_end && cell == self.goal {
-            let (x, y) = centre(self.goal, self.options.plan.cell_size);
+            let (x, y) = centre(self.goal, self.cell_size);
             let off = (measured.x - x).hypot(measured.y - y);
             if off > self.options.controller.lateral_tolerance && !self.approached {
                 // In the goal cell but off its centre: one more move, to the centre.
@@ -289,7 +286,7 @@ impl Navigator {
 
     /// The cell of a measured pose if it lies in the map on a free cell.
     fn free_cell(&self, pose: Pose) -> Option<Point> {
-        let size = self.options.plan.cell_size;
+        let size = self.cell_size;
         let (x, y) = ((pose.x / size).floor(), (pose.y / size).floor());
         if !(x >= 0.0 && y >= 0.0 && x < self.width as f64 && y < self.height as f64) {
             return None;
@@ -300,19 +297,14 @@ impl Navigator {
 
     /// Plans from `cell` and follows the route; `false` without a route.
     fn replan(&mut self, cell: Point, time: f64) -> Result<bool, Error> {
-        let options = PlanOptions {
-            stop_at_start: !self.options.plan.literal,
-            ..self.options.plan
-        };
-        let result = plan(
-            self.width,
-            self.height,
-            &self.cells,
-            cell,
-            self.goal,
-            self.options.variant,
-            &options,
-        )?;
+        // Only the route counts: an exact diffusion may stop at the robot's cell.
+        let mut options: PlanOptions = self.options.plan;
+        if options.diffusion == Diffusion::Exact {
+            options.diffusion = Diffusion::StopAtStart;
+        }
+        let grid =
+            Grid::new(self.width, self.height, &self.cells)?.with_cell_size(self.cell_size)?;
+        let result = plan(&grid, cell, self.goal, &options)?;
         let Some(route) = result.route else {
             return Ok(false);
         };
@@ -333,7 +325,7 @@ impl Navigator {
     /// Makes `route` the active route: its cells after the first are the targets (the
     /// one cell itself for a one-cell route).
     fn follow(&mut self, route: Vec<Point>) {
-        let size = self.options.plan.cell_size;
+        let size = self.cell_size;
         self.polyline = route.iter().map(|&cell| centre(cell, size)).collect();
         self.targets = if route.len() > 1 {
             self.polyline[1..].to_vec()
@@ -403,8 +395,12 @@ mod tests {
             noise: Noise::NONE,
             ..Options::default()
         };
-        let mut navigator = Navigator::new(width, 3, &cells, (0, 1), (9, 1), &options).unwrap();
-        let size = options.plan.cell_size;
+        let size = 0.07;
+        let grid = Grid::new(width, 3, &cells)
+            .unwrap()
+            .with_cell_size(size)
+            .unwrap();
+        let mut navigator = Navigator::new(&grid, (0, 1), (9, 1), &options).unwrap();
         navigator.encoders([0.0, 0.0]);
         // Teleport the estimate onto each target: every call is an arrival.
         let mut fixes = 0;

@@ -67,7 +67,7 @@ impl Noise {
     /// `high` (twice `medium`).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for another name.
+    /// [`Error::Parameter`] for another name.
     pub fn preset(name: &str) -> Result<Noise, Error> {
         let factor = match name.trim().to_ascii_lowercase().as_str() {
             "none" => 0.0,
@@ -75,7 +75,7 @@ impl Noise {
             "medium" | "default" => 1.0,
             "high" => 2.0,
             _ => {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "unknown noise model {name:?}; valid models: {}",
                     Noise::PRESETS.join(", ")
                 )))
@@ -99,7 +99,7 @@ impl Noise {
     /// 0.2 (a wheel 20 % off is a different robot).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the bad value.
+    /// [`Error::Parameter`] naming the bad value.
     pub fn validate(&self) -> Result<(), Error> {
         let values = [
             ("slip", self.slip, f64::INFINITY),
@@ -110,7 +110,7 @@ impl Noise {
         ];
         for (name, value, limit) in values {
             if !(value.is_finite() && value >= 0.0 && value < limit) {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "{name} must be a finite standard deviation, at least 0{}, not {value}",
                     if limit.is_finite() {
                         format!(" and below {limit}")

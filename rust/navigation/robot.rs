@@ -87,7 +87,7 @@ impl Robot {
     /// Checks that every constant is positive and finite.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming the bad constant.
+    /// [`Error::Parameter`] naming the bad constant.
     pub fn validate(&self) -> Result<(), Error> {
         let values = [
             ("wheel radius", self.wheel_radius),
@@ -97,13 +97,13 @@ impl Robot {
         ];
         for (name, value) in values {
             if !(value.is_finite() && value > 0.0) {
-                return Err(Error::InvalidParameter(format!(
+                return Err(Error::Parameter(format!(
                     "the robot's {name} must be a positive finite number, not {value}"
                 )));
             }
         }
         if self.encoder_steps == 0 {
-            return Err(Error::InvalidParameter(
+            return Err(Error::Parameter(
                 "the robot's encoders need at least 1 step per wheel turn".to_string(),
             ));
         }

@@ -13,6 +13,7 @@
 //! counting: the odometry does not notice the contact.
 
 use crate::error::Error;
+use crate::grid::Grid;
 
 /// What a move into a solid cell does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,14 +26,22 @@ pub enum ContactMode {
 
 impl ContactMode {
     /// `slide` or `stop`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactMode::Slide => "slide",
+            ContactMode::Stop => "stop",
+        }
+    }
+
+    /// The mode called `slide` or `stop`.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for another name.
+    /// [`Error::Parameter`] for another name.
     pub fn from_name(name: &str) -> Result<ContactMode, Error> {
         match name.trim().to_ascii_lowercase().as_str() {
             "slide" => Ok(ContactMode::Slide),
             "stop" => Ok(ContactMode::Stop),
-            _ => Err(Error::InvalidParameter(format!(
+            _ => Err(Error::Parameter(format!(
                 "unknown contact mode {name:?}; valid modes: slide, stop"
             ))),
         }
@@ -62,15 +71,18 @@ pub struct Overlap {
 }
 
 impl World {
-    /// The world of a map (row-major codes, 1 wall and 2 obstacle solid) with cells of
-    /// `cell_size` metres and a robot of `radius` metres.
-    pub fn new(width: usize, height: usize, cells: &[u8], cell_size: f64, radius: f64) -> World {
-        debug_assert_eq!(cells.len(), width * height);
+    /// The world of a map (its walls and obstacles solid, its cell size in metres) and
+    /// a robot of `radius` metres.
+    pub fn new(grid: &Grid<'_>, radius: f64) -> World {
         World {
-            width,
-            height,
-            solid: cells.iter().map(|&code| code == 1 || code == 2).collect(),
-            cell_size,
+            width: grid.width(),
+            height: grid.height(),
+            solid: grid
+                .cells()
+                .iter()
+                .map(|&code| code == 1 || code == 2)
+                .collect(),
+            cell_size: grid.cell_size(),
             radius,
         }
     }
@@ -206,12 +218,14 @@ impl World {
 /// (obstacle); boxes are ordered by their top row, then by x.
 ///
 /// ```
-/// use caplan::navigation::solid_boxes;
+/// use caplan::{navigation::solid_boxes, Grid};
 /// // Two wall rows over the full width and one obstacle cell.
 /// let cells = [1, 1, 1, 1, 1, 1, 0, 2, 0];
-/// assert_eq!(solid_boxes(3, 3, &cells), vec![[0, 0, 2, 1, 1], [1, 2, 1, 2, 2]]);
+/// let grid = Grid::new(3, 3, &cells).unwrap();
+/// assert_eq!(solid_boxes(&grid), vec![[0, 0, 2, 1, 1], [1, 2, 1, 2, 2]]);
 /// ```
-pub fn solid_boxes(width: usize, height: usize, cells: &[u8]) -> Vec<[usize; 5]> {
+pub fn solid_boxes(grid: &Grid<'_>) -> Vec<[usize; 5]> {
+    let (width, height, cells) = (grid.width(), grid.height(), grid.cells());
     debug_assert_eq!(cells.len(), width * height);
     let mut finished: Vec<[usize; 5]> = Vec::new();
     // Boxes that reach the row above, matched by (x0, x1, code).
@@ -259,7 +273,8 @@ mod tests {
 
     fn world(text: &str) -> World {
         let (width, height, cells) = crate::lattice::map_from_text(text);
-        World::new(width, height, &cells, 0.1, 0.04)
+        let grid = Grid::new(width, height, &cells).unwrap();
+        World::new(&grid.with_cell_size(0.1).unwrap(), 0.04)
     }
 
     #[test]
@@ -311,7 +326,7 @@ mod tests {
                 _ => 0,
             })
             .collect();
-        let boxes = solid_boxes(5, 5, &cells);
+        let boxes = solid_boxes(&Grid::new(5, 5, &cells).unwrap());
         let mut covered = [0u8; 25];
         for [x0, y0, x1, y1, code] in &boxes {
             for y in *y0..=*y1 {

@@ -9,7 +9,7 @@ create_exception!(
     caplan,
     CaplanError,
     PyValueError,
-    "Base class of caplan's errors."
+    "Base class of caplan's errors (a ValueError)."
 );
 create_exception!(
     caplan,
@@ -25,9 +25,10 @@ create_exception!(
 );
 create_exception!(
     caplan,
-    ConvergenceError,
+    ParameterError,
     CaplanError,
-    "A fixed-point iteration did not converge."
+    "An option out of its range: an unknown variant, a cost that is not positive and \
+     finite, a negative number of steps, …"
 );
 
 impl From<Error> for PyErr {
@@ -38,10 +39,7 @@ impl From<Error> for PyErr {
                 InvalidMapError::new_err(message)
             }
             Error::OutOfBounds { .. } | Error::Blocked { .. } => EndpointError::new_err(message),
-            Error::NoConvergence { .. } => ConvergenceError::new_err(message),
-            Error::UnknownVariant { .. } | Error::InvalidParameter(_) => {
-                PyValueError::new_err(message)
-            }
+            Error::UnknownVariant { .. } | Error::Parameter(_) => ParameterError::new_err(message),
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Phase 1 (SPEC §2): rules OE and WE enlarge obstacles and walls into free cells.
+//! Phase 1 (docs/model.md §2): rules OE and WE enlarge obstacles and walls into free cells.
 
 use crate::bits::dilate;
 use crate::lattice::{CellState, Lattice};
@@ -20,7 +20,7 @@ pub struct EnlargeStats {
 /// Each step, a free cell with an obstacle or virtual obstacle neighbour becomes a
 /// virtual obstacle (OE); otherwise one with a wall or virtual wall neighbour becomes a
 /// virtual wall (WE). Start and goal never change. Shaded cells count as virtual
-/// obstacles (SPEC §1).
+/// obstacles (docs/model.md §1).
 ///
 /// ```
 /// use caplan::{enlarge, Lattice};
@@ -29,6 +29,16 @@ pub struct EnlargeStats {
 /// assert_eq!(lattice.to_ascii(), "ooo\no#o\nooo\n");
 /// ```
 pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
+    enlarge_observed(lattice, steps, |_| {})
+}
+
+/// [`enlarge`], calling `observe` with the lattice after each step that changed a cell
+/// (for animations).
+pub fn enlarge_observed(
+    lattice: &mut Lattice,
+    steps: usize,
+    mut observe: impl FnMut(&Lattice),
+) -> EnlargeStats {
     let mut stats = EnlargeStats::default();
     if steps == 0 {
         return stats;
@@ -96,6 +106,7 @@ pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
             .iter()
             .map(|w| w.count_ones() as usize)
             .sum::<usize>();
+        observe(lattice);
     }
     stats
 }
@@ -104,8 +115,8 @@ pub fn enlarge(lattice: &mut Lattice, steps: usize) -> EnlargeStats {
 fn union_plane(
     lattice: &Lattice,
     combine: impl Fn(&Lattice, usize) -> u64,
-) -> crate::lattice::BitPlane {
-    let mut plane = crate::lattice::BitPlane::new(lattice.width(), lattice.height());
+) -> crate::bits::BitPlane {
+    let mut plane = crate::bits::BitPlane::new(lattice.width(), lattice.height());
     for (index, word) in plane.words_mut().iter_mut().enumerate() {
         *word = combine(lattice, index);
     }

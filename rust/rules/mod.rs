@@ -3,5 +3,5 @@
 pub mod enlarge;
 pub mod shade;
 
-pub use enlarge::{enlarge, EnlargeStats};
+pub use enlarge::{enlarge, enlarge_observed, EnlargeStats};
 pub use shade::{shade_concave, shade_concave_observed, ShadeStats};

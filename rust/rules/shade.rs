@@ -1,4 +1,4 @@
-//! Phase 2 (SPEC §3): rule ECR shades the concave regions of obstacle clusters.
+//! Phase 2 (docs/model.md §3): rule ECR shades the concave regions of obstacle clusters.
 //!
 //! B = obstacle, virtual obstacle or shaded (walls are not in B); T = traversable.
 //! A free cell becomes shaded when one of its corner neighbours c is in T and one of
@@ -6,8 +6,9 @@
 //! corner share three cells, so each corner is one test:
 //! `T(c) & B(a) & B(b) & B(d) & (B(first) | B(last))`.
 
-use crate::bits::{ring_words, Direction};
-use crate::lattice::{BitPlane, CellState, Lattice};
+use crate::bits::{ring_words, BitPlane};
+use crate::direction::Direction;
+use crate::lattice::{CellState, Lattice};
 
 /// What shading did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -19,7 +20,7 @@ pub struct ShadeStats {
 }
 
 /// For each free corner: the three ring cells both runs share, then the two cells
-/// that end one run or the other (SPEC §3 table), as indices in ring order
+/// that end one run or the other (docs/model.md §3 table), as indices in ring order
 /// (0 N, 1 NE, 2 E, 3 SE, 4 S, 5 SW, 6 W, 7 NW).
 const CORNER_PATTERNS: [(usize, [usize; 3], [usize; 2]); 4] = {
     const fn ring(dir: Direction) -> usize {
@@ -132,7 +133,7 @@ mod tests {
     use super::*;
 
     /// Shades the pattern inside a one-cell margin of free cells and strips the margin:
-    /// SPEC's examples are windows of a larger free floor (the outside is wall, not free).
+    /// The model's drawings (docs/model.md §3) are windows of a larger free floor (the outside is wall, not free).
     fn shaded(text: &str) -> String {
         let rows: Vec<&str> = text.lines().collect();
         let width = rows[0].len() + 2;
@@ -215,7 +216,7 @@ mod tests {
 
     #[test]
     fn shading_crosses_word_boundaries() {
-        // The L-shape of SPEC §3 placed so that its corner sits on columns 63/64.
+        // The L-shape of docs/model.md §3 placed so that its corner sits on columns 63/64.
         let mut rows = vec![vec!['.'; 130]; 6];
         for row in rows.iter_mut().skip(1).take(3) {
             row[66] = '#';

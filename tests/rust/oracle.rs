@@ -1,10 +1,10 @@
 //! Exact diffusion against an independent Dijkstra (the `pathfinding` crate), and
 //! the validity of every route the crate returns.
 
-use crate::support::{case, config, costs_are_exact, diagonal_cost, same_value, Case, Palette};
-use caplan::{
-    diffuse_goal_distance, extract_route, plan, DiffusionOptions, PlanOptions, Point, Variant,
+use crate::support::{
+    case, config, costs_are_exact, diagonal_cost, diffusion, plan_on, same_value, Case, Palette,
 };
+use caplan::{diffuse_goal_distance, extract_route, DiffusionOptions, PlanOptions, Point, Variant};
 use pathfinding::prelude::dijkstra_all;
 use proptest::prelude::*;
 
@@ -121,13 +121,12 @@ fn options(
     literal: bool,
     start: Option<Point>,
 ) -> DiffusionOptions {
-    DiffusionOptions {
-        lateral_cost: 1.0,
-        diagonal_cost: diagonal,
+    diffusion(
+        diagonal,
         corner_cutting,
         literal,
-        stop_at: if literal { start } else { None },
-    }
+        if literal { start } else { None },
+    )
 }
 
 proptest! {
@@ -205,7 +204,7 @@ proptest! {
         let options = PlanOptions { inflate, corner_cutting, ..PlanOptions::default() };
         let mut found = Vec::new();
         for variant in [Variant::Pathp, Variant::PathpD, Variant::PathpDS] {
-            let result = plan(case.width, case.height, &map, start, goal, variant, &options)
+            let result = plan_on((case.width, case.height, &map), (start, goal), variant, &options)
                 .expect("endpoints are free map cells");
             found.push(result.route.is_some());
             let diagonal = if variant == Variant::Pathp { 1.0 } else { 1.5 };

@@ -7,8 +7,8 @@ use crate::support::{
     padding_clear, same_value, wave_ratio_cost, Case, Palette,
 };
 use caplan::{
-    diffuse_goal_distance, enlarge, extract_route, measure, plan, shade_concave, DiffusionOptions,
-    PlanOptions, Variant,
+    diffuse_goal_distance, enlarge, extract_route, measure, plan, shade_concave, Costs, Diffusion,
+    DiffusionOptions, Grid, PlanOptions, Variant,
 };
 use proptest::prelude::*;
 
@@ -29,16 +29,17 @@ fn options(
     literal: bool,
     stop_at: Option<caplan::Point>,
 ) -> DiffusionOptions {
-    DiffusionOptions {
-        lateral_cost: 1.0,
-        diagonal_cost: diagonal,
-        corner_cutting,
-        literal,
-        stop_at,
-    }
+    crate::support::diffusion(diagonal, corner_cutting, literal, stop_at)
 }
 
-/// The variant table of SPEC §6, written out here rather than asked of the crate.
+/// The map of a case as a grid of `cell_size` metres a cell.
+fn grid<'a>(map: &'a [u8], case: &Case, cell_size: f64) -> Grid<'a> {
+    Grid::new(case.width, case.height, map)
+        .and_then(|grid| grid.with_cell_size(cell_size))
+        .expect("a valid map")
+}
+
+/// The variant table of docs/model.md §6, written out here rather than asked of the crate.
 fn reference_variant(variant: Variant) -> reference::Variant {
     match variant {
         Variant::Pathp => reference::Variant {
@@ -83,13 +84,14 @@ fn map_with_endpoints() -> impl Strategy<Value = (Case, caplan::Point, caplan::P
 /// route, metrics and the shading fallback.
 fn check_plan(
     case: &Case,
-    start: caplan::Point,
-    goal: caplan::Point,
-    variant: Variant,
+    (start, goal): (caplan::Point, caplan::Point),
     options: &PlanOptions,
+    cell_size: f64,
 ) -> Result<(), TestCaseError> {
     let map = case.map();
-    let result = plan(case.width, case.height, &map, start, goal, variant, options)
+    let variant = options.variant;
+    let literal = options.diffusion == Diffusion::Literal;
+    let result = plan(&grid(&map, case, cell_size), start, goal, options)
         .expect("endpoints are free map cells");
     let mut model = reference_variant(variant);
     if let Some(lateral) = options.lateral_cost {
@@ -101,7 +103,7 @@ fn check_plan(
     let reference_options = reference::PlanOptions {
         inflate: options.inflate,
         corner_cutting: options.corner_cutting,
-        literal: options.literal,
+        literal,
     };
     let expected = reference::plan(
         &map,
@@ -114,7 +116,7 @@ fn check_plan(
     );
     let context = format!(
         "{variant:?}, inflate {}, literal {}, corner cutting {}, K_L {}, K_D {}",
-        options.inflate, options.literal, options.corner_cutting, model.lateral, model.diagonal
+        options.inflate, literal, options.corner_cutting, model.lateral, model.diagonal
     );
     let mismatch = codes_mismatch(&result.lattice.codes(), &expected.codes, case.width);
     prop_assert!(
@@ -144,7 +146,7 @@ fn check_plan(
     );
     prop_assert_eq!(result.metrics.is_some(), expected.route.is_some());
     if let (Some(got), Some(cells)) = (result.metrics, expected.route) {
-        let want = reference::metrics(&cells, model.lateral, model.diagonal, options.cell_size);
+        let want = reference::metrics(&cells, model.lateral, model.diagonal, cell_size);
         prop_assert_eq!(got.distance, want.distance);
         prop_assert!(
             same_value(got.cost, want.cost, exact),
@@ -356,8 +358,7 @@ proptest! {
         let lattice = case.lattice();
         let (width, height) = (case.width, case.height);
         let options = DiffusionOptions {
-            lateral_cost: lateral,
-            diagonal_cost: diagonal * lateral,
+            costs: Costs::new(lateral, diagonal * lateral).expect("positive costs"),
             ..options(diagonal, corner_cutting, false, None)
         };
         let field = diffuse_goal_distance(&lattice, &options).expect("the lattice has a goal");
@@ -436,7 +437,7 @@ proptest! {
         prop_assert_eq!(route.as_ref().map(|route| route.cells.clone()), expected.clone(),
             "K_D {}, corner cutting {}, literal {}", diagonal, corner_cutting, literal);
         if let (Some(route), Some(cells)) = (route, expected) {
-            let got = measure(&route, 1.0, diagonal, cell_size);
+            let got = measure(&route, options.costs, cell_size);
             let want = reference::metrics(&cells, 1.0, diagonal, cell_size);
             prop_assert_eq!(got.distance, want.distance);
             prop_assert!(same_value(got.cost, want.cost, costs_are_exact(1.0, diagonal)), "cost {} expected {}", got.cost, want.cost);
@@ -467,15 +468,14 @@ proptest! {
         cell_size in prop_oneof![Just(1.0), Just(0.07)],
     ) {
         let options = PlanOptions {
+            variant,
             inflate,
             lateral_cost: lateral_override,
             diagonal_cost: diagonal_override,
             corner_cutting,
-            literal,
-            cell_size,
-            stop_at_start: false,
+            diffusion: if literal { Diffusion::Literal } else { Diffusion::Exact },
         };
-        check_plan(&case, start, goal, variant, &options)?;
+        check_plan(&case, (start, goal), &options, cell_size)?;
     }
 
     /// The goal sits in a pocket whose one exit shading fills: the plan falls back
@@ -489,10 +489,10 @@ proptest! {
         let options = PlanOptions {
             inflate: 0,
             corner_cutting,
-            literal,
-            ..PlanOptions::default()
+            diffusion: if literal { Diffusion::Literal } else { Diffusion::Exact },
+            ..PlanOptions::of(Variant::PathpDS)
         };
-        check_plan(&case, start, goal, Variant::PathpDS, &options)?;
+        check_plan(&case, (start, goal), &options, 1.0)?;
     }
 
     /// Stopping the exact diffusion at the start changes neither route nor metrics, with
@@ -506,14 +506,15 @@ proptest! {
         corner_cutting in any::<bool>(),
         diagonal_override in prop_oneof![3 => Just(None), 1 => wave_ratio_cost().prop_map(Some)],
     ) {
-        let mut full = PlanOptions { inflate, corner_cutting, ..PlanOptions::default() };
+        let mut full = PlanOptions { inflate, corner_cutting, ..PlanOptions::of(variant) };
         if diagonal_override.is_some() {
             full = PlanOptions { lateral_cost: Some(1.0), diagonal_cost: diagonal_override, ..full };
         }
-        let stopped = PlanOptions { stop_at_start: true, ..full };
+        let stopped = PlanOptions { diffusion: Diffusion::StopAtStart, ..full };
         let map = case.map();
-        let expected = plan(case.width, case.height, &map, start, goal, variant, &full).expect("valid endpoints");
-        let result = plan(case.width, case.height, &map, start, goal, variant, &stopped).expect("valid endpoints");
+        let grid = grid(&map, &case, 1.0);
+        let expected = plan(&grid, start, goal, &full).expect("valid endpoints");
+        let result = plan(&grid, start, goal, &stopped).expect("valid endpoints");
         let cells = result.route.as_ref().map(|route| route.cells.clone());
         if diagonal_override.is_none() {
             // The reference plans with the variants' own costs.

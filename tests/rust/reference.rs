@@ -1,5 +1,5 @@
 //! A slow, per-cell reference of every phase, written from the model specification
-//! alone (SPEC §1–§7), on plain row-major state codes (`codes[y * width + x]`).
+//! alone (docs/model.md §1–§7), on plain row-major state codes (`codes[y * width + x]`).
 //!
 //! Nothing here is clever: every rule is applied cell by cell, synchronously, exactly
 //! as the specification words it, so that the bitboard kernels can be checked
@@ -24,7 +24,7 @@ pub const GOAL: u8 = 6;
 /// Free cell blocked by concave-region shading.
 pub const SHADED: u8 = 7;
 
-/// What the cells outside the lattice behave as (SPEC §0: wall; PATHP: obstacle).
+/// What the cells outside the lattice behave as (docs/model.md §0: wall; PATHP: obstacle).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outside {
     /// Every variant but PATHP.
@@ -79,13 +79,13 @@ pub const W: Direction = Direction::new(-1, 0);
 /// North-west.
 pub const NW: Direction = Direction::new(-1, -1);
 
-/// The ring order of SPEC §0.
+/// The ring order of docs/model.md §0.
 pub const RING: [Direction; 8] = [N, NE, E, SE, S, SW, W, NW];
 
-/// The route's last tie-break order of SPEC §5.
+/// The route's last tie-break order of docs/model.md §5.
 pub const ROUTE_ORDER: [Direction; 8] = [NW, W, SW, N, S, NE, E, SE];
 
-/// The eight ECR patterns of SPEC §3, written out as its table: the free corner,
+/// The eight ECR patterns of docs/model.md §3, written out as its table: the free corner,
 /// and a run of four ring cells that must all be in B.
 pub const ECR_PATTERNS: [(Direction, [Direction; 4]); 8] = [
     (NW, [NE, E, SE, S]),
@@ -98,12 +98,12 @@ pub const ECR_PATTERNS: [(Direction, [Direction; 4]); 8] = [
     (SW, [N, NE, E, SE]),
 ];
 
-/// Free, start and goal cells (SPEC §1).
+/// Free, start and goal cells (docs/model.md §1).
 pub fn is_traversable(code: u8) -> bool {
     matches!(code, FREE | START | GOAL)
 }
 
-/// The set B of SPEC §3: obstacle, virtual obstacle, shaded.
+/// The set B of docs/model.md §3: obstacle, virtual obstacle, shaded.
 fn in_b(code: u8) -> bool {
     matches!(code, OBSTACLE | VIRTUAL_OBSTACLE | SHADED)
 }
@@ -155,9 +155,9 @@ pub fn goal_of(codes: &[u8], width: usize) -> Option<Point> {
     find(codes, width, GOAL)
 }
 
-/// Phase 1 (SPEC §2): `steps` synchronous steps of OE then WE on every free cell.
+/// Phase 1 (docs/model.md §2): `steps` synchronous steps of OE then WE on every free cell.
 ///
-/// Shaded cells behave as virtual obstacles (SPEC §1).
+/// Shaded cells behave as virtual obstacles (docs/model.md §1).
 pub fn enlarge(
     codes: &[u8],
     width: usize,
@@ -200,7 +200,7 @@ pub fn enlarge_step(codes: &[u8], width: usize, height: usize, outside: Outside)
     next
 }
 
-/// Phase 2 (SPEC §3): ECR, synchronously, until no free cell triggers.
+/// Phase 2 (docs/model.md §3): ECR, synchronously, until no free cell triggers.
 ///
 /// Returns the codes and the number of steps that shaded at least one cell.
 pub fn shade(codes: &[u8], width: usize, height: usize, outside: Outside) -> (Vec<u8>, usize) {
@@ -240,7 +240,7 @@ pub fn shade(codes: &[u8], width: usize, height: usize, outside: Outside) -> (Ve
 
 /// Whether a move from `from` one `direction` away is allowed: the target is inside
 /// and traversable, and with `corner_cutting` off a diagonal move needs both
-/// orthogonal cells it passes traversable (SPEC §4).
+/// orthogonal cells it passes traversable (docs/model.md §4).
 fn move_allowed(
     view: &View<'_>,
     from: Point,
@@ -269,7 +269,7 @@ fn step_cost(direction: Direction, lateral: f64, diagonal: f64) -> f64 {
     }
 }
 
-/// Phase 3, exact mode (SPEC §4): the fixed point of "GD(c) = min over allowed
+/// Phase 3, exact mode (docs/model.md §4): the fixed point of "GD(c) = min over allowed
 /// neighbours n of GD(n) + K(c, n)", reached by sweeping every cell while any value
 /// changes (Bellman-Ford). The goal is 0; unreachable cells are infinite.
 pub fn diffuse_exact(
@@ -317,7 +317,7 @@ pub fn diffuse_exact(
     }
 }
 
-/// Phase 3, literal mode (SPEC §4): one synchronous CA step per ring. A cell without
+/// Phase 3, literal mode (docs/model.md §4): one synchronous CA step per ring. A cell without
 /// a value takes one the first step any allowed neighbour has one, from the
 /// neighbour with the lowest GD v (a lateral neighbour wins a tie with a diagonal
 /// one): v + K_L if lateral, v + K_D if diagonal; it keeps it. Spreading stops after
@@ -411,7 +411,7 @@ fn approx_lt(a: f64, b: f64) -> bool {
     a < b && !approx_eq(a, b)
 }
 
-/// Phase 4 (SPEC §5): the route from the start down the field to the goal.
+/// Phase 4 (docs/model.md §5): the route from the start down the field to the goal.
 ///
 /// Candidates are the allowed neighbours with a GD on a cheapest path
 /// (GD(n) + K = GD(c); literal mode: GD(n) < GD(c)); then the lowest GD, then the
@@ -487,7 +487,7 @@ pub fn route(
     Some(cells)
 }
 
-/// The metrics of SPEC §7.
+/// The metrics of docs/model.md §7.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Metrics {
     /// 1 per lateral and 1.5 per diagonal move.
@@ -508,7 +508,7 @@ pub struct Metrics {
     pub turning_deg: f64,
 }
 
-/// The metrics of a route (SPEC §7).
+/// The metrics of a route (docs/model.md §7).
 pub fn metrics(cells: &[Point], lateral_cost: f64, diagonal_cost: f64, cell_size: f64) -> Metrics {
     let mut result = Metrics {
         distance: 0.0,
@@ -556,7 +556,7 @@ pub fn metrics(cells: &[Point], lateral_cost: f64, diagonal_cost: f64, cell_size
     result
 }
 
-/// A variant as the pipeline sees it (SPEC §6).
+/// A variant as the pipeline sees it (docs/model.md §6).
 #[derive(Clone, Copy, Debug)]
 pub struct Variant {
     /// K_L.
@@ -593,7 +593,7 @@ pub struct PlanOptions {
     pub literal: bool,
 }
 
-/// The whole pipeline (SPEC §1–§6) on a map of codes 0, 1, 2 and valid endpoints.
+/// The whole pipeline (docs/model.md §1–§6) on a map of codes 0, 1, 2 and valid endpoints.
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     map: &[u8],
@@ -655,7 +655,7 @@ pub fn plan(
         let (shaded, _) = shade(&enlarged, width, height, outside);
         let (distance, route) = diffuse_and_route(&shaded);
         if route.is_none() {
-            // SPEC §3: goal reachable after phase 1 but not after phase 2: plan as +D.
+            // docs/model.md §3: goal reachable after phase 1 but not after phase 2: plan as +D.
             let (unshaded_distance, unshaded_route) = diffuse_and_route(&enlarged);
             if unshaded_route.is_some() {
                 return Plan {

@@ -2,8 +2,9 @@
 //! checked on the crate and on the reference.
 
 use crate::reference::{self, Outside};
+use crate::support::{diffusion, plan_on};
 use caplan::{
-    diffuse_goal_distance, enlarge, extract_route, measure, plan, shade_concave, DiffusionOptions,
+    diffuse_goal_distance, enlarge, extract_route, measure, shade_concave, Costs, DiffusionOptions,
     Error, Lattice, PlanOptions, Point, Route, Variant,
 };
 
@@ -38,7 +39,7 @@ fn assert_shades_to(expected: &str) {
     assert_eq!(crate::support::ascii(&shaded, width), expected, "reference");
 }
 
-// The drawings of SPEC §3 are excerpts: a cell on the lattice's edge has the outside
+// The drawings of docs/model.md §3 are excerpts: a cell on the lattice's edge has the outside
 // (wall, not in B) as three of its neighbours and can never match a pattern, so each
 // shape is drawn here with free cells around it.
 
@@ -203,13 +204,7 @@ fn start_and_goal_are_never_enlarged() {
 }
 
 fn exact(diagonal: f64, corner_cutting: bool) -> DiffusionOptions {
-    DiffusionOptions {
-        lateral_cost: 1.0,
-        diagonal_cost: diagonal,
-        corner_cutting,
-        literal: false,
-        stop_at: None,
-    }
+    diffusion(diagonal, corner_cutting, false, None)
 }
 
 /// The route of the crate and of the reference on `text`.
@@ -223,8 +218,8 @@ fn routes(text: &str, options: &DiffusionOptions) -> (Option<Vec<Point>>, Option
         &codes,
         width,
         height,
-        options.lateral_cost,
-        options.diagonal_cost,
+        options.costs.lateral(),
+        options.costs.diagonal(),
         options.corner_cutting,
     );
     let expected = reference::route(
@@ -232,8 +227,8 @@ fn routes(text: &str, options: &DiffusionOptions) -> (Option<Vec<Point>>, Option
         width,
         height,
         &distance,
-        options.lateral_cost,
-        options.diagonal_cost,
+        options.costs.lateral(),
+        options.costs.diagonal(),
         options.corner_cutting,
         false,
     );
@@ -299,7 +294,7 @@ fn metrics_of_a_hand_route() {
     let route = Route {
         cells: vec![(0, 0), (1, 1), (2, 1), (2, 2)],
     };
-    let metrics = measure(&route, 1.0, 1.0, 0.5);
+    let metrics = measure(&route, Costs::new(1.0, 1.0).expect("costs"), 0.5);
     assert_eq!(
         (metrics.moves, metrics.lateral, metrics.diagonal),
         (3, 2, 1)
@@ -317,8 +312,7 @@ fn metrics_of_a_hand_route() {
         &Route {
             cells: vec![(4, 4)],
         },
-        1.0,
-        1.5,
+        Costs::default(),
         1.0,
     );
     assert_eq!(
@@ -360,8 +354,20 @@ fn shading_that_encloses_the_goal_is_dropped() {
         inflate: 0,
         ..PlanOptions::default()
     };
-    let shaded = plan(width, height, &map, start, goal, Variant::PathpDS, &options).expect("valid");
-    let plain = plan(width, height, &map, start, goal, Variant::PathpD, &options).expect("valid");
+    let shaded = plan_on(
+        (width, height, &map),
+        (start, goal),
+        Variant::PathpDS,
+        &options,
+    )
+    .expect("valid");
+    let plain = plan_on(
+        (width, height, &map),
+        (start, goal),
+        Variant::PathpD,
+        &options,
+    )
+    .expect("valid");
     assert!(shaded.shading_dropped);
     assert!(plain.route.is_some());
     assert_eq!(
@@ -406,7 +412,13 @@ fn no_route_even_without_shading_is_not_dropped() {
         corner_cutting: false,
         ..PlanOptions::default()
     };
-    let result = plan(width, height, &map, start, goal, Variant::PathpDS, &options).expect("valid");
+    let result = plan_on(
+        (width, height, &map),
+        (start, goal),
+        Variant::PathpDS,
+        &options,
+    )
+    .expect("valid");
     assert!(!result.shading_dropped);
     assert!(result.route.is_none());
     assert!(result.metrics.is_none());
@@ -429,7 +441,13 @@ fn shading_that_leaves_the_route_is_kept() {
         inflate: 0,
         ..PlanOptions::default()
     };
-    let result = plan(width, height, &map, start, goal, Variant::PathpDS, &options).expect("valid");
+    let result = plan_on(
+        (width, height, &map),
+        (start, goal),
+        Variant::PathpDS,
+        &options,
+    )
+    .expect("valid");
     assert!(!result.shading_dropped);
     assert_eq!(result.lattice.shaded.count_ones(), 6);
     let route = result.route.expect("a route around the L");
@@ -441,7 +459,8 @@ fn shading_that_leaves_the_route_is_kept() {
 fn endpoints_off_the_map_or_on_blocked_cells_are_errors() {
     let map = [0, 1, 2, 0];
     let options = PlanOptions::default();
-    let run = |start: Point, goal: Point| plan(2, 2, &map, start, goal, Variant::PathpD, &options);
+    let run =
+        |start: Point, goal: Point| plan_on((2, 2, &map), (start, goal), Variant::PathpD, &options);
     assert!(matches!(
         run((2, 0), (0, 0)),
         Err(Error::OutOfBounds { .. })
@@ -454,7 +473,7 @@ fn endpoints_off_the_map_or_on_blocked_cells_are_errors() {
     assert!(matches!(run((0, 0), (0, 1)), Err(Error::Blocked { .. })));
     assert!(run((0, 0), (1, 1)).is_ok());
     for variant in [Variant::Pathp, Variant::PathpDS] {
-        let result = plan(2, 2, &map, (1, 0), (1, 1), variant, &options);
+        let result = plan_on((2, 2, &map), ((1, 0), (1, 1)), variant, &options);
         assert!(matches!(result, Err(Error::Blocked { .. })), "{variant:?}");
     }
 }
@@ -467,8 +486,8 @@ fn variants_follow_the_table() {
         (Variant::PathpDS, 1.0, 1.5, true, false),
     ];
     for (variant, lateral, diagonal, shades, merges) in table {
-        assert_eq!(variant.lateral_cost(), lateral, "{variant:?}");
-        assert_eq!(variant.diagonal_cost(), diagonal, "{variant:?}");
+        assert_eq!(variant.costs().lateral(), lateral, "{variant:?}");
+        assert_eq!(variant.costs().diagonal(), diagonal, "{variant:?}");
         assert_eq!(variant.shades(), shades, "{variant:?}");
         assert_eq!(variant.merges_walls(), merges, "{variant:?}");
     }

@@ -1,7 +1,9 @@
 //! Random lattices for the properties, and comparisons that describe a mismatch.
 
 use crate::reference::{self, GOAL, OBSTACLE, SHADED, START, VIRTUAL_OBSTACLE, VIRTUAL_WALL, WALL};
-use caplan::{CellState, Lattice, Point};
+use caplan::{
+    CellState, Costs, DiffusionOptions, Error, Grid, Lattice, Plan, PlanOptions, Point, Variant,
+};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
@@ -27,7 +29,7 @@ pub enum Palette {
     All,
 }
 
-/// A random lattice of SPEC §1 codes, shown in the ASCII form when a case fails.
+/// A random lattice of docs/model.md §1 codes, shown in the ASCII form when a case fails.
 #[derive(Clone, PartialEq)]
 pub struct Case {
     /// Columns.
@@ -322,4 +324,38 @@ pub fn merged(codes: &[u8]) -> Vec<u8> {
             other => other,
         })
         .collect()
+}
+
+/// Plans on a row-major map with `variant` and the rest of `options`.
+pub fn plan_on(
+    (width, height, map): (usize, usize, &[u8]),
+    (start, goal): (Point, Point),
+    variant: Variant,
+    options: &PlanOptions,
+) -> Result<Plan, Error> {
+    let grid = Grid::new(width, height, map)?;
+    caplan::plan(
+        &grid,
+        start,
+        goal,
+        &PlanOptions {
+            variant,
+            ..*options
+        },
+    )
+}
+
+/// Diffusion options with K_L 1 and K_D `diagonal`.
+pub fn diffusion(
+    diagonal: f64,
+    corner_cutting: bool,
+    literal: bool,
+    stop_at: Option<Point>,
+) -> DiffusionOptions {
+    DiffusionOptions {
+        costs: Costs::new(1.0, diagonal).expect("positive costs"),
+        corner_cutting,
+        literal,
+        stop_at,
+    }
 }
