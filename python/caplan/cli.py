@@ -673,7 +673,7 @@ def reproduce_command(out: Path, pairs: int, seed: int, overwrite: bool) -> None
 
 # The navigation commands (simulate, export-webots) register themselves on `main`.
 import caplan.navigation_cli  # noqa: E402
-from caplan.bench import bench  # noqa: E402
+from caplan.bench_cli import bench  # noqa: E402
 
 main.add_command(bench)
 

@@ -15,7 +15,8 @@ import pytest
 from click.testing import CliRunner
 
 import caplan
-from caplan import bench
+from caplan import bench, bench_cli
+from caplan.bench import timing as bench_timing
 
 SIZE = 64
 
@@ -162,7 +163,7 @@ def test_fast_calls_run_until_the_minimum_time(
     monkeypatch: pytest.MonkeyPatch, call_seconds: float, repeats: bench.Repeats, timed: int
 ) -> None:
     clock = _Clock(call_seconds)
-    monkeypatch.setattr(bench.time, "perf_counter", clock)
+    monkeypatch.setattr(bench_timing.time, "perf_counter", clock)
     result, timing = bench.time_calls(clock.call, repeats)
     assert len(timing.runs) == timed
     assert result == timed + 1  # one warm-up call, then the timed ones
@@ -171,7 +172,7 @@ def test_fast_calls_run_until_the_minimum_time(
 
 def test_json_report_structure() -> None:
     result = CliRunner().invoke(
-        bench.bench,
+        bench_cli.bench,
         [
             "--sizes",
             str(SIZE),
@@ -203,7 +204,7 @@ def test_json_report_structure() -> None:
 
 def test_tables_and_missing_peers_are_listed() -> None:
     result = CliRunner().invoke(
-        bench.bench, ["--sizes", str(SIZE), "--runs", "1", "--tasks", "field", "--no-memory"]
+        bench_cli.bench, ["--sizes", str(SIZE), "--runs", "1", "--tasks", "field", "--no-memory"]
     )
     assert result.exit_code == 0, result.output
     assert "goal-distance field" in result.stdout
@@ -222,5 +223,5 @@ def test_paper_workload_runs_in_the_core_and_as_a_command() -> None:
     ("option", "value"), [("--peers", "fastpath"), ("--tasks", "sprint"), ("--sizes", "4")]
 )
 def test_bad_options_are_usage_errors(option: str, value: str) -> None:
-    result = CliRunner().invoke(bench.bench, [option, value, "--runs", "1"])
+    result = CliRunner().invoke(bench_cli.bench, [option, value, "--runs", "1"])
     assert result.exit_code == 2

@@ -1,0 +1,174 @@
+"""The ``caplan bench`` command: runs :func:`caplan.bench.run_bench` and prints its
+report as tables or JSON."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
+
+import click
+from rich.console import Console
+from rich.table import Table
+
+from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
+from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
+from caplan.bench.timing import format_ms
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+TASK_TITLES = {
+    "field": "1. goal-distance field (exact, K_L 1, K_D 1.5, every reachable cell)",
+    "route": "2. one route, opposite corners (caplan: PATHP+D, inflate 1, stop_at_start)",
+    "ecr": "3. PATHP+D+S pipeline (what ECR costs)",
+    "paper": "4. the paper's workload (50 pairs x 3 variants, 100 x 100)",
+}
+
+
+def _names(value: str, valid: Sequence[str], what: str) -> list[str]:
+    if value.strip().lower() == "none":
+        return []
+    names = [name.strip() for name in value.split(",") if name.strip()]
+    bad = [name for name in names if name not in valid]
+    if bad:
+        raise click.BadParameter(f"unknown {what} {', '.join(bad)}; choose from {', '.join(valid)}")
+    return names
+
+
+def _names_option(what: str, valid: Sequence[str], help_text: str) -> Callable[[F], F]:
+    """An option ``--WHAT`` taking names among ``valid``, all of them by default."""
+    return click.option(
+        f"--{what}",
+        default=",".join(valid),
+        show_default=True,
+        callback=lambda _ctx, _param, value: _names(value, valid, what),
+        help=help_text,
+    )
+
+
+def _sizes(value: str) -> list[int]:
+    try:
+        sizes = [int(part) for part in value.split(",") if part.strip()]
+    except ValueError:
+        raise click.BadParameter(f"sizes must be comma-separated integers, not {value!r}") from None
+    if not sizes or min(sizes) < MIN_SIZE:
+        raise click.BadParameter(f"each size must be at least {MIN_SIZE} cells")
+    return sizes
+
+
+def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) -> None:
+    stdout = Console(highlight=False)
+    for task in tasks:
+        rows = [row for row in report.rows if row.task == task]
+        if not rows:
+            continue
+        table = Table(title=TASK_TITLES[task])
+        for column in ("map", "tool", "median ms", "min-max ms", "peak MB", "agrees"):
+            table.add_column(column, justify="right" if " " in column else "left")
+        notes = []
+        for row in rows:
+            timing = row.timing
+            spread = "" if timing is None else f"{format_ms(timing.min)}-{format_ms(timing.max)}"
+            peak = "" if timing is None or timing.peak_mb is None else f"{timing.peak_mb:,.1f}"
+            mark = {True: "yes", False: "NO", None: "-"}[row.agrees]
+            if row.note:
+                notes.append(f"{row.map} {row.tool}: {row.note}")
+            median = format_ms(timing.median if timing else None)
+            table.add_row(row.map, row.tool, median, spread, peak, mark)
+        stdout.print(table)
+        for note in dict.fromkeys(notes):
+            stdout.print(f"  [dim]{note}[/dim]")
+    ratios = data["ratios"]
+    if ratios:
+        table = Table(title="caplan against the fastest peer (x faster)")
+        for column in ("task", "map", "caplan ms", "fastest peer", "peer ms", "ratio"):
+            table.add_column(column)
+        for entry in ratios:
+            table.add_row(
+                entry["task"],
+                entry["map"],
+                format_ms(entry["median_s"]),
+                entry["fastest_peer"],
+                format_ms(entry["fastest_peer_s"]),
+                f"{entry['ratio']:.1f}",
+            )
+        stdout.print(table)
+    if data["field_time_exponent"] is not None:
+        stdout.print(
+            f"field time ~ cells^{data['field_time_exponent']:.2f} (room maps of 512² and up)"
+        )
+
+
+@click.command(name="bench")
+@click.option(
+    "--sizes",
+    default=",".join(map(str, DEFAULT_SIZES)),
+    show_default=True,
+    callback=lambda _ctx, _param, value: _sizes(value),
+    help="Room map sizes (cells a side), comma-separated; 1024 adds the 20% random map.",
+)
+@_names_option(
+    "peers",
+    PEERS,
+    "Peers to time, comma-separated, or 'none'; those not installed are listed and skipped.",
+)
+@_names_option("tasks", TASKS, "Tasks to run, comma-separated.")
+@click.option(
+    "--runs",
+    type=click.IntRange(min=1),
+    default=5,
+    show_default=True,
+    help="Timed runs per planner at least (after one warm-up).",
+)
+@click.option(
+    "--min-time",
+    type=click.FloatRange(min=0.0),
+    default=1.0,
+    show_default=True,
+    help="Seconds of timed calls per planner at least: fast calls run more often "
+    f"(at most {Repeats.max_runs} times).",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the maps and pairs.")
+@click.option(
+    "--no-memory",
+    is_flag=True,
+    help="Skip the peak memory measurement (one call less per planner).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of tables.")
+def bench(
+    sizes: list[int],
+    peers: list[str],
+    tasks: list[str],
+    runs: int,
+    min_time: float,
+    seed: int,
+    no_memory: bool,
+    as_json: bool,
+) -> None:
+    """Time caplan and the installed peer planners on the same seeded maps.
+
+    Tasks: the exact goal-distance field (K_L 1, K_D 1.5), one route between opposite
+    corners, the PATHP+D+S pipeline (what ECR costs) and the paper's workload (50 pairs
+    x 3 variants on a 100 x 100 room map). Times are medians of at least --runs calls
+    and --min-time seconds after a warm-up, reported only when the answers agree; the
+    ratio is the fastest peer's median over caplan's. Install the peers with
+    `pip install caplan[bench]`.
+    """
+    stderr = Console(stderr=True, highlight=False)
+    missing = installed_peers(peers)[1]
+    if missing:
+        stderr.print(f"not installed, skipped: {', '.join(missing)} (pip install caplan[bench])")
+    report = run_bench(
+        sizes,
+        peers,
+        Repeats(runs=runs, min_seconds=min_time),
+        seed,
+        tasks,
+        memory=not no_memory,
+        progress=lambda what: stderr.print(f"[dim]{what}[/dim]"),
+    )
+    data = report.as_dict()
+    if as_json:
+        click.echo(json.dumps(data, indent=2))
+        return
+    _print_tables(report, data, tasks)
