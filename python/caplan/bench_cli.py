@@ -1,9 +1,14 @@
 """The ``caplan bench`` command: runs :func:`caplan.bench.run_bench` and prints its
-report as tables or JSON."""
+report as tables or JSON.
+
+Every size, count and duration a user can ask for is checked before anything is
+allocated: a bad value is one line on stderr naming its limit, and exit code 2.
+"""
 
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
@@ -14,6 +19,12 @@ from rich.table import Table
 from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
 from caplan.bench.timing import format_ms
+from caplan.io import DEFAULT_MAX_CELLS
+
+#: The largest room map (cells a side): the largest map the other commands load.
+MAX_SIZE = math.isqrt(DEFAULT_MAX_CELLS)
+#: The most seconds of timed calls per planner ``--min-time`` accepts.
+MAX_MIN_TIME = 600.0
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -47,13 +58,33 @@ def _names_option(what: str, valid: Sequence[str], help_text: str) -> Callable[[
 
 
 def _sizes(value: str) -> list[int]:
+    """The sizes of ``--sizes``, each from :data:`MIN_SIZE` to :data:`MAX_SIZE`."""
     try:
         sizes = [int(part) for part in value.split(",") if part.strip()]
     except ValueError:
         raise click.BadParameter(f"sizes must be comma-separated integers, not {value!r}") from None
-    if not sizes or min(sizes) < MIN_SIZE:
-        raise click.BadParameter(f"each size must be at least {MIN_SIZE} cells")
+    if not sizes:
+        raise click.BadParameter(f"give at least one size of at least {MIN_SIZE} cells")
+    bad = [str(size) for size in sizes if not MIN_SIZE <= size <= MAX_SIZE]
+    if bad:
+        raise click.BadParameter(
+            f"size{'s' if len(bad) > 1 else ''} {', '.join(bad)} out of range: a room map has "
+            f"{MIN_SIZE} to {MAX_SIZE} cells a side (at most {DEFAULT_MAX_CELLS // 2**20} Mi cells)"
+        )
     return sizes
+
+
+class _Seconds(click.FloatRange):
+    """A finite number of seconds from 0 to :data:`MAX_MIN_TIME` (NaN passes a range)."""
+
+    def __init__(self) -> None:
+        super().__init__(min=0.0, max=MAX_MIN_TIME)
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        seconds = super().convert(value, param, ctx)
+        if math.isnan(seconds):
+            self.fail(f"{value} is not a number of seconds from 0 to {MAX_MIN_TIME:g}", param, ctx)
+        return seconds
 
 
 def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) -> None:
@@ -105,7 +136,8 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
     default=",".join(map(str, DEFAULT_SIZES)),
     show_default=True,
     callback=lambda _ctx, _param, value: _sizes(value),
-    help="Room map sizes (cells a side), comma-separated; 1024 adds the 20% random map.",
+    help=f"Room map sizes (cells a side, {MIN_SIZE} to {MAX_SIZE}), comma-separated; "
+    "1024 adds the 20% random map.",
 )
 @_names_option(
     "peers",
@@ -115,20 +147,26 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
 @_names_option("tasks", TASKS, "Tasks to run, comma-separated.")
 @click.option(
     "--runs",
-    type=click.IntRange(min=1),
+    type=click.IntRange(min=1, max=Repeats.max_runs),
     default=5,
     show_default=True,
     help="Timed runs per planner at least (after one warm-up).",
 )
 @click.option(
     "--min-time",
-    type=click.FloatRange(min=0.0),
+    type=_Seconds(),
     default=1.0,
     show_default=True,
     help="Seconds of timed calls per planner at least: fast calls run more often "
     f"(at most {Repeats.max_runs} times).",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the maps and pairs.")
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Seed of the maps and pairs.",
+)
 @click.option(
     "--no-memory",
     is_flag=True,

@@ -225,3 +225,50 @@ def test_paper_workload_runs_in_the_core_and_as_a_command() -> None:
 def test_bad_options_are_usage_errors(option: str, value: str) -> None:
     result = CliRunner().invoke(bench_cli.bench, [option, value, "--runs", "1"])
     assert result.exit_code == 2
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "limit"),
+    [
+        ("--sizes", "7", "8 to 8192 cells a side"),
+        ("--sizes", "100,8193", "8 to 8192 cells a side"),
+        ("--sizes", "-5,100,100000", "8 to 8192 cells a side"),
+        ("--sizes", ",", "at least 8 cells"),
+        ("--runs", "0", "1<=x<=1000"),
+        ("--runs", "1001", "1<=x<=1000"),
+        ("--min-time", "-1", "0.0<=x<=600.0"),
+        ("--min-time", "601", "0.0<=x<=600.0"),
+        ("--min-time", "inf", "0.0<=x<=600.0"),
+        ("--min-time", "nan", "from 0 to 600"),
+        ("--seed", "-1", "x>=0"),
+    ],
+)
+def test_sizes_runs_and_times_are_bounded_before_anything_runs(
+    monkeypatch: pytest.MonkeyPatch, option: str, value: str, limit: str
+) -> None:
+    def never(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the benchmark ran")
+
+    monkeypatch.setattr(bench_cli, "run_bench", never)
+    monkeypatch.setattr(bench.maps, "room_map", never)
+    result = CliRunner().invoke(bench_cli.bench, [option, value])
+    assert result.exit_code == 2, result.output
+    errors = [line for line in result.stderr.splitlines() if line.startswith("Error")]
+    assert len(errors) == 1 and option in errors[0] and limit in errors[0], result.stderr
+
+
+def test_the_limits_themselves_are_accepted(monkeypatch: pytest.MonkeyPatch) -> None:
+    asked: dict[str, object] = {}
+
+    def record(
+        sizes: list[int], peers: list[str], repeats: bench.Repeats, *args: object, **kwargs: object
+    ) -> bench.Report:
+        asked.update(sizes=sizes, runs=repeats.runs, min_seconds=repeats.min_seconds)
+        return bench.Report({}, [], [], [])
+
+    monkeypatch.setattr(bench_cli, "run_bench", record)
+    options = ["--sizes", "8,8192", "--runs", "1000", "--min-time", "600", "--json"]
+    result = CliRunner().invoke(bench_cli.bench, options)
+    assert result.exit_code == 0, result.output
+    assert asked == {"sizes": [8, 8192], "runs": 1000, "min_seconds": 600.0}
+    assert bench_cli.MAX_SIZE**2 == 64 * 2**20
