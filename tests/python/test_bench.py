@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -272,3 +273,116 @@ def test_the_limits_themselves_are_accepted(monkeypatch: pytest.MonkeyPatch) -> 
     assert result.exit_code == 0, result.output
     assert asked == {"sizes": [8, 8192], "runs": 1000, "min_seconds": 600.0}
     assert bench_cli.MAX_SIZE**2 == 64 * 2**20
+
+
+def _fake_solver(
+    task: str, tool: str, answer: Callable[[bench.BenchMap], object], diagonal: float = 1.5
+) -> bench.Solver:
+    """A solver whose timed call returns ``answer(bench_map)``, read as it is."""
+
+    def prepare(query: bench.Query) -> bench.Prepared:
+        return bench.Prepared(lambda: answer(query.bench), lambda result: result)
+
+    return bench.Solver(task, tool, prepare, diagonal)
+
+
+def _off_by_half(bench_map: bench.BenchMap) -> np.ndarray:
+    field = caplan.goal_distance(bench_map.grid, goal=bench_map.goal)
+    field[np.isfinite(field) & (field > 3)] += 0.5
+    return field
+
+
+def _breaks(bench_map: bench.BenchMap) -> None:
+    raise RuntimeError("out of fuel")
+
+
+FAKES = (
+    bench.Adapter(
+        "fake planner",
+        "fake-planner",
+        "caplan",
+        (
+            _fake_solver(
+                "field",
+                "fake.field",
+                lambda bench_map: caplan.goal_distance(bench_map.grid, goal=bench_map.goal),
+            ),
+            _fake_solver(
+                "field",
+                "fake.unit",
+                lambda bench_map: {
+                    bench_map.start: float(
+                        caplan.goal_distance(bench_map.grid, goal=bench_map.goal, kd=1.0)[
+                            bench_map.start[1], bench_map.start[0]
+                        ]
+                    )
+                },
+                diagonal=1.0,
+            ),
+            _fake_solver("field", "fake.wrong", _off_by_half),
+            _fake_solver("field", "fake.broken", _breaks),
+            _fake_solver(
+                "route",
+                "fake.route",
+                lambda bench_map: (
+                    caplan.plan(
+                        bench_map.grid, bench_map.start, bench_map.target, "PATHP+D", inflate=0
+                    ).route
+                ),
+            ),
+            _fake_solver(
+                "route",
+                "fake.detour",
+                lambda bench_map: (
+                    caplan.plan(
+                        bench_map.grid, bench_map.start, bench_map.target, "PATHP", inflate=0
+                    ).route
+                ),
+            ),
+        ),
+    ),
+    bench.Adapter("absent planner", "absent-planner", "caplan_no_such_module", ()),
+)
+
+
+def test_a_peer_is_one_adapter_and_its_answers_are_checked() -> None:
+    report = bench.run_bench(
+        [SIZE],
+        peers=["fake-planner", "absent-planner"],
+        runs=1,
+        tasks=("field", "route"),
+        memory=False,
+        adapters=FAKES,
+    )
+    assert (report.installed, report.missing) == (["fake-planner"], ["absent-planner"])
+    rows = {row.tool: row for row in report.rows}
+    assert [row.tool for row in report.rows] == [
+        "caplan",
+        "fake.field",
+        "fake.unit",
+        "fake.wrong",
+        "fake.broken",
+        "caplan PATHP+D",
+        "fake.route",
+        "fake.detour",
+    ]
+    for tool in ("fake.field", "fake.unit", "fake.route"):
+        assert rows[tool].agrees is True and rows[tool].timing is not None, rows[tool]
+    assert rows["fake.wrong"].agrees is False and rows["fake.wrong"].timing is None
+    assert rows["fake.wrong"].note.startswith("disagrees: fake.wrong: ")
+    assert rows["fake.broken"].note == "failed: RuntimeError: out of fuel"
+    # PATHP's route (diagonals cost 1) is not the cheapest with diagonals of 1.5.
+    assert rows["fake.detour"].agrees is False and "cost" in rows["fake.detour"].note
+    ratios = bench.fastest_peer_ratios(report.rows)
+    assert {entry["fastest_peer"] for entry in ratios} <= {"fake.field", "fake.unit", "fake.route"}
+    with pytest.raises(ValueError, match="unknown peers"):
+        bench.run_bench([SIZE], peers=["tcod"], runs=1, adapters=FAKES)
+
+
+def test_the_registry_has_one_adapter_a_peer_and_known_tasks() -> None:
+    assert bench.PEERS == ("tcod", "scipy", "scikit-image", "pyastar2d", "w9-pathfinding")
+    assert {adapter.package for adapter in bench.ADAPTERS} == set(bench.PEERS)
+    tools = [solver.tool for adapter in bench.ADAPTERS for solver in adapter.solvers]
+    assert len(tools) == len(set(tools))
+    with pytest.raises(ValueError, match="field, route"):
+        bench.Solver("sprint", "fake", lambda query: bench.Prepared(int, int))
