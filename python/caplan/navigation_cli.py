@@ -17,7 +17,7 @@ import click
 from rich.table import Table
 
 import caplan
-from caplan import _core, render, render_navigation
+from caplan import _core, render
 from caplan.cli import (
     BadInput,
     _check_outputs,
@@ -346,10 +346,10 @@ def simulate(
     if output is not None or animate is not None:
         lattice = caplan.plan(data.grid, start_point, goal_point, variant_name, **planning).lattice
         if output is not None:
-            picture = render_navigation.render_trajectory(lattice, simulations)
+            picture = render.render_trajectory(lattice, simulations)
             render.save_png(picture, output, overwrite=overwrite)
         if animate is not None:
-            frames = render_navigation.render_animation(lattice, first)
+            frames = render.render_animation(lattice, first)
             render.save_gif(frames, animate, duration_ms=100, overwrite=overwrite)
     summary = spread(simulations)
     if as_json:

@@ -17,7 +17,7 @@ from click.testing import CliRunner
 from PIL import Image
 
 import caplan
-from caplan import render_navigation
+from caplan import render
 from caplan.cli import main
 from caplan.simulate import (
     Controller,
@@ -301,14 +301,14 @@ def test_the_navigator_drives_like_the_simulation() -> None:
 def test_the_trajectory_picture_shows_the_route_and_the_path() -> None:
     run = simulate(E3.grid, E3.start, E3.goal, cell_size=0.07, seed=1)
     lattice = caplan.plan(E3.grid, E3.start, E3.goal).lattice
-    image = render_navigation.render_trajectory(lattice, run, scale=6)
+    image = render.render_trajectory(lattice, run, scale=6)
     assert image.width >= 70 * 6 and image.height > 45 * 6
     pixels = np.asarray(image)[: 45 * 6]
-    orange = (pixels == render_navigation.TRAJECTORY_COLOURS["driven"]).all(axis=-1)
+    orange = (pixels == render.TRAJECTORY_COLOURS["driven"]).all(axis=-1)
     assert orange.sum() > 500
-    several = render_navigation.render_trajectory(lattice, [run, run], scale=6, labels=False)
+    several = render.render_trajectory(lattice, [run, run], scale=6, labels=False)
     assert several.size == (420, 270)
-    frames = render_navigation.render_animation(lattice, run, frames=6, scale=4)
+    frames = render.render_animation(lattice, run, frames=6, scale=4)
     assert len(frames) == 6 and len({frame.size for frame in frames}) == 1
 
 

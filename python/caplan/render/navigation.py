@@ -1,50 +1,27 @@
 """Pictures of simulated runs: the planned route and the driven trajectory over the map.
 
-Built on :mod:`caplan.render`: the map and the planned route are drawn by
-:func:`caplan.render.render_overlay` (the paper's colours), the trajectories on top of
-it. Poses are in metres in the map frame (x along the columns, y along the rows, origin
-at the map's top-left corner), so a pose ``(x, y)`` falls on pixel
-``(x / cell_size * pixels_per_cell, y / cell_size * pixels_per_cell)``.
+The map and the planned route are drawn by :func:`caplan.render.render_overlay` (the
+paper's colours), the trajectories on top of it. Poses are in metres in the map frame
+(x along the columns, y along the rows, origin at the map's top-left corner), so a pose
+``(x, y)`` falls on pixel ``(x / cell_size * pixels_per_cell, y / cell_size *
+pixels_per_cell)``.
 
 Every function returns new RGB :class:`PIL.Image.Image` objects and never prints;
-write them with :func:`caplan.render.save_png` and :func:`caplan.render.save_gif`.
+write them with :func:`caplan.render.save_picture` and :func:`caplan.render.save_gif`.
 """
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont, features
+from PIL import Image, ImageDraw
 
-from caplan import render
+from caplan.render.canvas import animation_layout, same_size, with_legend
+from caplan.render.colours import RGB, STATE_COLOURS, TRAJECTORY_COLOURS, route_colours
+from caplan.render.lattice import render_overlay
 from caplan.simulate import Simulation
-
-RGB = tuple[int, int, int]
-
-#: Colours of what a run draws over the map.
-TRAJECTORY_COLOURS: Mapping[str, RGB] = {
-    "driven": (255, 140, 0),  # the true path of the robot's centre: orange
-    "other runs": (255, 200, 150),  # the true paths of further runs: light orange
-    "odometry": (0, 170, 170),  # what the odometry believed: teal
-    "replanned": (150, 60, 210),  # routes planned after the first: purple
-    "fix": (150, 60, 210),  # camera fixes: purple dots
-    "contact": (220, 20, 20),  # contacts with walls and obstacles: red rings
-    "robot": (255, 140, 0),  # the robot's body (a ring) at the end or the frame's time
-}
-
-_PAD = 6
-_TEXT: RGB = (0, 0, 0)
-_OUTLINE: RGB = (40, 40, 40)
-
-
-@functools.lru_cache(maxsize=1)
-def _font() -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
-    if features.check_module("freetype2"):
-        return ImageFont.load_default(size=12)
-    return ImageFont.load_default()
 
 
 def _runs(simulations: Simulation | Sequence[Simulation]) -> list[Simulation]:
@@ -60,7 +37,7 @@ def _base(lattice: Any, run: Simulation, scale: int | None) -> tuple[Image.Image
     """The map with the run's first route, and the pixels per metre."""
     codes = np.asarray(lattice)
     routes = {run.variant: run.route} if run.route is not None else {}
-    image = render.render_overlay(codes, routes, scale=scale, labels=False)
+    image = render_overlay(codes, routes, scale=scale, labels=False)
     pixels_per_cell = image.width / codes.shape[1]
     return image, pixels_per_cell / run.cell_size
 
@@ -139,38 +116,9 @@ def _caption(run: Simulation, count: int) -> str:
     return text
 
 
-def _with_margin(
-    image: Image.Image, lines: Sequence[str], entries: Sequence[tuple[str, RGB]]
-) -> Image.Image:
-    font = _font()
-    line_height = int(font.getbbox("Agy+")[3]) + 2
-    swatch = line_height - 2
-    widths = [swatch + 4 + int(font.getbbox(name)[2]) for name, _ in entries]
-    width = max(
-        image.width,
-        *(int(font.getbbox(line)[2]) + 2 * _PAD for line in lines),
-        sum(widths) + _PAD * (2 * len(widths) + 1),
-    )
-    rows = len(lines) + (1 if entries else 0)
-    canvas = Image.new("RGB", (width, image.height + _PAD + rows * (line_height + _PAD)), "white")
-    canvas.paste(image, (0, 0))
-    draw = ImageDraw.Draw(canvas)
-    top = image.height + _PAD
-    for line in lines:
-        draw.text((_PAD, top), line, fill=_TEXT, font=font)
-        top += line_height + _PAD
-    left = _PAD
-    for (name, colour), entry_width in zip(entries, widths, strict=True):
-        draw.rectangle((left, top, left + swatch, top + swatch), fill=colour, outline=_OUTLINE)
-        draw.text((left + swatch + 4, top), name, fill=_TEXT, font=font)
-        left += entry_width + 2 * _PAD
-    return canvas
-
-
 def _legend(run: Simulation) -> list[tuple[str, RGB]]:
-    route_colour = render.ROUTE_COLOURS.get(run.variant, render.FALLBACK_ROUTE_COLOURS[0])
     entries = [
-        (f"planned ({run.variant})", route_colour),
+        (f"planned ({run.variant})", route_colours([run.variant])[0]),
         ("driven", TRAJECTORY_COLOURS["driven"]),
         ("odometry", TRAJECTORY_COLOURS["odometry"]),
     ]
@@ -178,7 +126,7 @@ def _legend(run: Simulation) -> list[tuple[str, RGB]]:
         entries.append(("replans / camera fixes", TRAJECTORY_COLOURS["replanned"]))
     if run.contacts:
         entries.append(("contacts", TRAJECTORY_COLOURS["contact"]))
-    entries += [("start", render.STATE_COLOURS[5]), ("goal", render.STATE_COLOURS[6])]
+    entries += [("start", STATE_COLOURS[5]), ("goal", STATE_COLOURS[6])]
     return entries
 
 
@@ -241,7 +189,7 @@ def render_trajectory(
     legend = _legend(first)
     if len(runs) > 1:
         legend.insert(2, (f"{len(runs) - 1} other runs", TRAJECTORY_COLOURS["other runs"]))
-    return _with_margin(image, [_caption(first, len(runs))], legend)
+    return with_legend(image, legend, [_caption(first, len(runs))])
 
 
 def render_animation(
@@ -280,11 +228,14 @@ def render_animation(
     >>> len(images), len({image.size for image in images})
     (5, 1)
     """
-    run = _runs(simulation)[0]
-    if len(_runs(simulation)) != 1:
+    runs = _runs(simulation)
+    if len(runs) != 1:
         raise ValueError("render_animation draws one run")
+    run = runs[0]
     count = max(2, min(int(frames), len(run.times)))
     indices = np.unique(np.linspace(0, len(run.times) - 1, count).round().astype(int))
+    height, width = np.shape(lattice)[:2]
+    animation_layout(width, height, scale, len(indices))
     base, per_metre = _base(lattice, run, scale)
     legend = _legend(run)
     images = []
@@ -295,15 +246,6 @@ def render_animation(
         _draw_robot(draw, run, index, per_metre)
         minutes, seconds = divmod(float(run.times[index]), 60)
         text = f"{run.variant}  t = {int(minutes)}'{seconds:04.1f}\""
-        images.append(_with_margin(image, [text], legend))
+        images.append(with_legend(image, legend, [text]))
     # Captions of different widths could widen a frame: give all the largest size.
-    size = (max(i.width for i in images), max(i.height for i in images))
-    return [_padded(image, size) for image in images]
-
-
-def _padded(image: Image.Image, size: tuple[int, int]) -> Image.Image:
-    if image.size == size:
-        return image
-    canvas = Image.new("RGB", size, "white")
-    canvas.paste(image, (0, 0))
-    return canvas
+    return same_size(images)
