@@ -6,6 +6,7 @@ Points are ``(x, y)``; arrays are indexed ``[y, x]``.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,7 +21,9 @@ from caplan.render import (
     ROUTE_COLOURS,
     STATE_COLOURS,
 )
+from caplan.render.canvas import layout
 
+MAPS = Path(__file__).resolve().parents[2] / "maps"
 START, GOAL = (1, 6), (10, 1)
 
 # Below the obstacle, then diagonally up to the goal.
@@ -338,6 +341,138 @@ def test_overlay_of_a_1024_map_is_fast():
         image = render.render_overlay(lattice, routes, scale=scale)
         assert time.perf_counter() - began < 1.0
         assert image.width == (800 if scale is None else size)
+
+
+# Maps larger than the picture -----------------------------------------------------
+
+
+def nearest_cells(cells: int, pixels: int) -> np.ndarray:
+    """The cells that sampling at the pixel centres would show."""
+    return ((2 * np.arange(pixels) + 1) * cells) // (2 * pixels)
+
+
+def test_a_one_cell_wall_stays_visible_when_the_map_is_drawn_smaller():
+    lattice = np.zeros((2000, 2000), np.uint8)
+    lattice[:, 1000] = 1
+    lattice[1000, :1000] = 2
+    assert 1000 not in nearest_cells(2000, 800)  # sampling would drop both
+    rgb = pixels(render.render_lattice(lattice))
+    assert rgb.shape == (800, 800, 3)
+    walls = (rgb == STATE_COLOURS[1]).all(axis=-1)
+    obstacles = (rgb == STATE_COLOURS[2]).all(axis=-1)
+    assert np.array_equal(np.flatnonzero(walls.all(axis=0)), [400])
+    assert np.array_equal(np.flatnonzero(obstacles[:, :400].all(axis=1)), [400])
+    assert (walls | obstacles).sum() == 800 + 400
+    assert (rgb[~(walls | obstacles)] == STATE_COLOURS[0]).all()
+
+
+def test_the_most_important_cell_under_a_pixel_shows():
+    lattice = np.zeros((1600, 1600), np.uint8)  # 2 x 2 cells a pixel
+    lattice[0, 1], lattice[1, 0], lattice[1, 1] = 7, 3, 1  # wall over virtual, shaded
+    lattice[0, 3] = 7  # shaded over free
+    lattice[0, 4], lattice[1, 5] = 4, 7  # virtual obstacle over shaded
+    lattice[0, 6], lattice[1, 7] = 2, 5  # the start over an obstacle
+    image = render.render_lattice(lattice)
+    shown = [image.getpixel((x, 0)) for x in range(5)]
+    assert shown == [STATE_COLOURS[code] for code in (1, 7, 4, 5, 0)]
+    assert sorted(render.DRAW_PRIORITY) == list(range(12))
+
+
+def test_a_thin_route_in_a_frame_stays_continuous_when_drawn_smaller():
+    frames = np.zeros((2, 2000, 2000), np.uint8)
+    frames[1, 1000, 100:1900] = 11
+    frames[1, 900:1100, 1200] = 1  # a wall across the route: the route wins
+    assert 1000 not in nearest_cells(2000, 800)
+    first, second = render.render_frames(frames)
+    assert (pixels(first) == STATE_COLOURS[0]).all()
+    route = (pixels(second) == FRAME_COLOURS[11]).all(axis=-1)
+    assert np.array_equal(np.flatnonzero(route.any(axis=1)), [400])
+    assert route[400, 40:760].all() and route.sum() == 720
+
+
+def test_a_thin_wall_stays_visible_on_a_heat_map_drawn_smaller():
+    lattice = np.zeros((2000, 2000), np.uint8)
+    lattice[:, 1000] = 1
+    field = np.tile(np.arange(2000.0), (2000, 1))
+    field[:, 1000] = np.inf
+    with_states = pixels(render.render_distance(field, lattice))[:800]
+    assert (with_states[:, 400] == STATE_COLOURS[1]).all()
+    assert tuple(with_states[0, 0]) == DISTANCE_COLOURS[0]  # the lowest GD of its block
+    bare = pixels(render.render_distance(field))[:800]
+    assert (bare[:, 400] == NO_DISTANCE_COLOUR).all()
+    assert not (bare[:, 401:] == NO_DISTANCE_COLOUR).all(axis=-1).any()
+
+
+def test_a_route_over_a_map_drawn_smaller_is_one_line():
+    lattice = np.zeros((2000, 2000), np.uint8)
+    route = np.stack([np.arange(100, 1900), np.full(1800, 1000)], axis=1)
+    image = render.render_overlay(lattice, {"PATHP+D": route}, labels=False)
+    red = (pixels(image) == ROUTE_COLOURS["PATHP+D"]).all(axis=-1)
+    columns = np.flatnonzero(red.any(axis=0))
+    assert np.array_equal(columns, np.arange(columns[0], columns[-1] + 1))
+    assert columns[0] <= 48 and columns[-1] >= 752
+
+
+# Size limits -----------------------------------------------------------------------
+
+
+def test_picture_sizes_are_bounded_before_anything_is_drawn():
+    lattice = np.zeros((4096, 4096), np.uint8)
+    began = time.perf_counter()
+    with pytest.raises(ValueError) as raised:
+        render.render_lattice(lattice, scale=100_000)
+    assert str(raised.value) == (
+        "a 4096 x 4096 map at scale 100000 is 1.7e+17 pixels, over the limit of "
+        "100,000,000; use a smaller --scale"
+    )
+    with pytest.raises(ValueError, match="over the limit of 100,000,000; use a smaller --scale"):
+        render.render_overlay(lattice, {}, scale=2_500)
+    with pytest.raises(ValueError, match="over the limit of 100,000,000"):
+        render.render_distance(np.zeros((100, 100)), scale=101)
+    assert time.perf_counter() - began < 1.0
+    assert render.MAX_PICTURE_PIXELS == 100_000_000
+    assert layout(100, 100, 100).pixel_width == 10_000  # at the limit: allowed
+    with pytest.raises(ValueError, match="is 100,020,001 pixels, over the limit"):
+        layout(10_001, 10_001, 1)
+
+
+def test_animation_sizes_are_bounded_before_anything_is_drawn():
+    frames = np.zeros((63, 500, 500), np.uint8)  # 63 x 4000² pixels: just over 10⁹
+    with pytest.raises(ValueError) as raised:
+        render.render_frames(frames, scale=8)
+    assert str(raised.value) == (
+        "63 frames of a 500 x 500 map at scale 8 are 1,008,000,000 pixels, over the limit of "
+        "1,000,000,000; use a smaller --scale or fewer frames"
+    )
+    assert render.MAX_ANIMATION_PIXELS == 1_000_000_000
+    assert len(render.render_frames(frames[:2], scale=8)) == 2
+
+
+def test_simulated_run_pictures_are_bounded():
+    from caplan.simulate import simulate
+
+    grid = np.zeros((6, 10), np.uint8)
+    run = simulate(grid, (1, 2), (8, 2), noise="none")
+    with pytest.raises(ValueError, match="over the limit of 100,000,000; use a smaller --scale"):
+        render.render_trajectory(grid, run, scale=2_000)
+    with pytest.raises(ValueError, match="1,000,000,000; use a smaller --scale or fewer frames"):
+        render.render_animation(grid, run, frames=20, scale=1_200)
+
+
+def test_the_render_command_refuses_a_huge_scale_in_one_line(tmp_path):
+    from click.testing import CliRunner
+
+    from caplan.cli import main
+
+    output = tmp_path / "huge.png"
+    arguments = ["render", str(MAPS / "E1.png"), "-o", str(output), "--scale", "100000"]
+    result = CliRunner().invoke(main, arguments)
+    assert result.exit_code == 2, result.output
+    assert result.output.strip().splitlines() == [
+        "caplan: error: a 100 x 100 map at scale 100000 is 1e+14 pixels, over the limit of "
+        "100,000,000; use a smaller --scale"
+    ]
+    assert not output.exists()
 
 
 # render_distance -------------------------------------------------------------------

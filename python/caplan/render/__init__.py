@@ -30,7 +30,13 @@ from caplan.render.colours import (
     STATE_COLOURS,
     TRAJECTORY_COLOURS,
 )
-from caplan.render.files import picture_formats, save_gif, save_picture, save_png
+from caplan.render.files import (
+    picture_format,
+    picture_formats,
+    save_gif,
+    save_picture,
+    save_png,
+)
 from caplan.render.frames import render_frames
 from caplan.render.lattice import render_distance, render_lattice, render_overlay
 from caplan.render.navigation import render_animation, render_trajectory
@@ -47,6 +53,7 @@ __all__ = [
     "STATE_COLOURS",
     "TRAJECTORY_COLOURS",
     "cell_scale",
+    "picture_format",
     "picture_formats",
     "render_animation",
     "render_distance",

@@ -183,7 +183,7 @@ def layout(width: int, height: int, scale: int | None) -> Layout:
     total = width * height * pixels * pixels
     if total > MAX_PICTURE_PIXELS:
         raise ValueError(
-            f"a {width} x {height} map at scale {pixels} is {total:.2g} pixels, over the "
+            f"a {width} x {height} map at scale {pixels} is {_count(total)} pixels, over the "
             f"limit of {MAX_PICTURE_PIXELS:,}; use a smaller --scale"
         )
     return Layout(width, height, width * pixels, height * pixels, pixels)
@@ -202,17 +202,22 @@ def animation_layout(width: int, height: int, scale: int | None, frames: int) ->
     --------
     >>> animation_layout(1000, 1000, 4, 100)
     Traceback (most recent call last):
-    ValueError: 100 frames of a 1000 x 1000 map at scale 4 are 1.6e+09 pixels, over the limit of 1,000,000,000; use a smaller --scale or fewer frames
+    ValueError: 100 frames of a 1000 x 1000 map at scale 4 are 1,600,000,000 pixels, over the limit of 1,000,000,000; use a smaller --scale or fewer frames
     """  # noqa: E501
     shape = layout(width, height, scale)
     total = frames * shape.pixel_width * shape.pixel_height
     if total > MAX_ANIMATION_PIXELS:
         at = "" if scale is None else f" at scale {shape.scale}"
         raise ValueError(
-            f"{frames} frames of a {width} x {height} map{at} are {total:.2g} pixels, over "
+            f"{frames} frames of a {width} x {height} map{at} are {_count(total)} pixels, over "
             f"the limit of {MAX_ANIMATION_PIXELS:,}; use a smaller --scale or fewer frames"
         )
     return shape
+
+
+def _count(pixels: int) -> str:
+    """A pixel count in digits, or with an exponent when it is past reading."""
+    return f"{pixels:,}" if pixels < 10**12 else f"{pixels:.2g}"
 
 
 # Text ------------------------------------------------------------------------------

@@ -61,6 +61,32 @@ def _writable_formats() -> tuple[tuple[str, str], ...]:
     return tuple(sorted((suffix, name) for suffix, name in extensions.items() if name in writable))
 
 
+def picture_format(path: str | os.PathLike[str]) -> str:
+    """The pillow format :func:`save_picture` writes ``path`` in, named by its suffix.
+
+    Raises
+    ------
+    ValueError
+        If the suffix names no format pillow can write (one line naming the suffix and
+        the ones it can).
+
+    Examples
+    --------
+    >>> picture_format("route.PNG"), picture_format("route.jpeg")
+    ('PNG', 'JPEG')
+    """
+    target = Path(path)
+    formats = picture_formats()
+    suffix = target.suffix.lower()
+    if suffix not in formats:
+        named = f"{suffix!r}" if suffix else "a file without a suffix"
+        raise ValueError(
+            f"cannot write a picture as {named} ({target.name}); the suffixes pillow "
+            f"writes are {', '.join(formats)}"
+        )
+    return formats[suffix]
+
+
 def save_picture(
     image: Image.Image, path: str | os.PathLike[str], *, overwrite: bool = False
 ) -> None:
@@ -79,7 +105,7 @@ def save_picture(
     Raises
     ------
     ValueError
-        If the suffix names no format pillow can write.
+        If the suffix names no format pillow can write (:func:`picture_format`).
     FileExistsError, IsADirectoryError
         As for :func:`caplan.output.check_new`.
 
@@ -97,15 +123,7 @@ def save_picture(
     >>> shutil.rmtree(folder)
     """
     target = Path(path)
-    formats = picture_formats()
-    suffix = target.suffix.lower()
-    if suffix not in formats:
-        named = f"{suffix!r}" if suffix else "a file without a suffix"
-        raise ValueError(
-            f"cannot write a picture as {named} ({target.name}); the suffixes pillow "
-            f"writes are {', '.join(formats)}"
-        )
-    kind = formats[suffix]
+    kind = picture_format(target)
     output.check_new([target], overwrite)
     if kind == "JPEG" and image.mode not in ("RGB", "L"):
         image = image.convert("RGB")

@@ -112,16 +112,17 @@ def render_overlay(
     Returns
     -------
     PIL.Image.Image
-        An RGB image; the map fills its top-left ``width * scale`` x ``height * scale``
-        pixels.
+        An RGB image: the map with its routes in the top-left ``width * scale`` x
+        ``height * scale`` pixels, the legend below.
 
     Raises
     ------
     TypeError
         If the lattice or a route does not hold integers.
     ValueError
-        If the lattice is not a valid 2-D array of codes, or a route is not an (N, 2)
-        array of cells inside the lattice.
+        If the lattice is not a valid 2-D array of codes, a route is not an (N, 2) array
+        of cells inside the lattice, or the picture would be larger than
+        :data:`~caplan.render.MAX_PICTURE_PIXELS`.
 
     Examples
     --------
@@ -201,16 +202,17 @@ def render_distance(
     Returns
     -------
     PIL.Image.Image
-        An RGB image; the map fills its top-left ``width * scale`` x ``height * scale``
-        pixels.
+        An RGB image: the heat map in the top-left ``width * scale`` x ``height * scale``
+        pixels, the colour bar below.
 
     Raises
     ------
     TypeError
         If the field is not numeric or the lattice does not hold integers.
     ValueError
-        If the field is not 2-D or is empty, or the lattice has another shape or invalid
-        codes.
+        If the field is not 2-D or is empty, the lattice has another shape or invalid
+        codes, or the picture would be larger than
+        :data:`~caplan.render.MAX_PICTURE_PIXELS`.
 
     Examples
     --------

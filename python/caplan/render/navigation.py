@@ -20,7 +20,7 @@ from PIL import Image, ImageDraw
 
 from caplan.render.canvas import animation_layout, same_size, with_legend
 from caplan.render.colours import RGB, STATE_COLOURS, TRAJECTORY_COLOURS, route_colours
-from caplan.render.lattice import render_overlay
+from caplan.render.lattice import cell_codes, render_overlay
 from caplan.simulate import Simulation
 
 
@@ -163,6 +163,14 @@ def render_trajectory(
     PIL.Image.Image
         An RGB image; the map fills its top-left corner.
 
+    Raises
+    ------
+    TypeError
+        If ``simulations`` holds something else than simulations.
+    ValueError
+        If no run is given, or the picture would be larger than
+        :data:`~caplan.render.MAX_PICTURE_PIXELS`.
+
     Examples
     --------
     >>> import numpy as np
@@ -218,6 +226,12 @@ def render_animation(
     list of PIL.Image.Image
         Frames of one size, each with the simulated time written below the map.
 
+    Raises
+    ------
+    ValueError
+        If more than one run is given, or the frames would be larger together than
+        :data:`~caplan.render.MAX_ANIMATION_PIXELS`.
+
     Examples
     --------
     >>> import numpy as np
@@ -234,7 +248,7 @@ def render_animation(
     run = runs[0]
     count = max(2, min(int(frames), len(run.times)))
     indices = np.unique(np.linspace(0, len(run.times) - 1, count).round().astype(int))
-    height, width = np.shape(lattice)[:2]
+    height, width = cell_codes(lattice, "lattice", ndim=2).shape
     animation_layout(width, height, scale, len(indices))
     base, per_metre = _base(lattice, run, scale)
     legend = _legend(run)
