@@ -21,6 +21,7 @@ replaced file keeps its permissions.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import secrets
 import shutil
@@ -106,7 +107,7 @@ def atomic_file(path: PathLike, overwrite: bool = False) -> Iterator[IO[bytes]]:
     Parameters
     ----------
     path
-        The file to write. Its folder must exist.
+        The file to write. Its folder must exist (else ``FileNotFoundError`` naming it).
     overwrite
         Replace ``path`` if it is an existing regular file or symbolic link.
 
@@ -139,17 +140,19 @@ def atomic_file(path: PathLike, overwrite: bool = False) -> Iterator[IO[bytes]]:
     """
     target = Path(path)
     _check_replaceable(target, overwrite)
-    temporary = _create_unique(target.parent, target.name, make_folder=False)
-    placed = False
+    if not target.parent.is_dir():
+        raise FileNotFoundError(errno.ENOENT, "no such folder", str(target.parent))
+    temporary: Path | None = None
     try:
+        temporary = _create_unique(target.parent, target.name, make_folder=False)
         with open(temporary, "wb") as file:
             yield file
             file.flush()
             os.fsync(file.fileno())
         _move_into_place(temporary, target, overwrite)
-        placed = True
+        temporary = None
     finally:
-        if not placed:
+        if temporary is not None:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(temporary)
 
@@ -258,13 +261,13 @@ def staged_folder(
                 raise NotADirectoryError(f"{inside} exists and is not a folder")
     check_new([folder / name for name in relative], overwrite)
 
-    made = _make_folders(folder.parent)
-    new = not os.path.lexists(folder)
-    staging: Path | None = _create_unique(
-        folder.parent if new else folder, folder.name, make_folder=True
-    )
+    made: list[Path] = []
+    staging: Path | None = None
     done = False
     try:
+        made += _make_folders(folder.parent)
+        new = not os.path.lexists(folder)
+        staging = _create_unique(folder.parent if new else folder, folder.name, make_folder=True)
         for name in relative:
             (staging / name).parent.mkdir(parents=True, exist_ok=True)
         yield staging
@@ -356,8 +359,9 @@ def _move_into_place(temporary: Path, target: Path, overwrite: bool) -> None:
     _check_replaceable(target, overwrite)  # it may have appeared while we wrote
     if overwrite:
         with contextlib.suppress(FileNotFoundError):
-            if stat.S_ISREG(os.lstat(target).st_mode):
-                os.chmod(temporary, stat.S_IMODE(os.lstat(target).st_mode))
+            mode = os.lstat(target).st_mode
+            if stat.S_ISREG(mode):
+                os.chmod(temporary, stat.S_IMODE(mode))
         os.replace(temporary, target)
     else:
         try:

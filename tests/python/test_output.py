@@ -49,6 +49,13 @@ def test_a_failed_write_of_a_new_file_leaves_nothing(tmp_path):
     assert listing(tmp_path) == []
 
 
+def test_a_missing_folder_is_named(tmp_path):
+    with pytest.raises(FileNotFoundError) as raised:
+        output.write_text(tmp_path / "missing" / "table.csv", "x")
+    assert raised.value.filename == str(tmp_path / "missing")
+    assert listing(tmp_path) == []
+
+
 def test_an_existing_file_is_refused_without_overwrite_and_nothing_is_written(tmp_path):
     target = tmp_path / "table.csv"
     target.write_text("keep me")
