@@ -6,25 +6,48 @@ core with bitboard kernels. Points are ``(x, y)``; arrays are indexed ``[y, x]``
 
 from caplan import io
 from caplan._core import __version__
-from caplan.api import VARIANTS, Metrics, PlanResult, Trace, astar, goal_distance, plan, trace
-from caplan.errors import CaplanError, ConvergenceError, EndpointError, InvalidMapError
+from caplan.api import (
+    DIFFUSIONS,
+    VARIANT_TABLE,
+    VARIANTS,
+    Metrics,
+    PlanOptions,
+    PlanResult,
+    Trace,
+    astar,
+    border_walls,
+    canonical_variant,
+    goal_distance,
+    plan,
+    plan_options,
+    preprocess,
+    trace,
+)
+from caplan.errors import CaplanError, EndpointError, InvalidMapError, ParameterError
 from caplan.io import MapData, load_map
 
 __all__ = [
+    "DIFFUSIONS",
     "VARIANTS",
+    "VARIANT_TABLE",
     "CaplanError",
-    "ConvergenceError",
     "EndpointError",
     "InvalidMapError",
     "MapData",
     "Metrics",
+    "ParameterError",
+    "PlanOptions",
     "PlanResult",
     "Trace",
     "__version__",
     "astar",
+    "border_walls",
+    "canonical_variant",
     "goal_distance",
     "io",
     "load_map",
     "plan",
+    "plan_options",
+    "preprocess",
     "trace",
 ]

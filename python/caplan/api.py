@@ -1,4 +1,9 @@
-"""The Python API: :func:`plan` normalises its inputs and calls the Rust core.
+"""The Python API: :func:`plan` and its kin normalise their inputs and call the Rust core.
+
+Every function that plans takes the same options, one :class:`PlanOptions` value
+(``variant``, ``inflate``, ``kl``, ``kd``, ``corner_cutting``, ``diffusion``; see
+``docs/model.md`` §4 and §6), given whole as ``options=`` or field by field as keywords
+(``inflate=0``), or both (the keywords replace fields of ``options``).
 
 Points are ``(x, y)``: x the column, y the row, origin at the top-left cell, as in map
 images and Moving AI files. Arrays are indexed ``[y, x]``.
@@ -16,11 +21,19 @@ import numpy as np
 from caplan import _core
 from caplan.errors import InvalidMapError
 
+PlanOptions = _core.PlanOptions
 PlanResult = _core.PlanResult
 Metrics = _core.Metrics
 
+#: Each variant's definition, in the paper's order: ``name``, ``aliases``,
+#: ``lateral_cost``, ``diagonal_cost``, ``shades``, ``merges_walls``.
+VARIANT_TABLE: tuple[dict[str, Any], ...] = tuple(_core.variant_table())
+
 #: The canonical variant names, in the paper's order.
-VARIANTS: tuple[str, ...] = tuple(_core.variants())
+VARIANTS: tuple[str, ...] = tuple(row["name"] for row in VARIANT_TABLE)
+
+#: The diffusion modes (docs/model.md §4).
+DIFFUSIONS: tuple[str, ...] = ("exact", "stop-at-start", "literal")
 
 
 def as_grid(grid: Any) -> np.ndarray:
@@ -60,7 +73,8 @@ def as_grid(grid: Any) -> np.ndarray:
 
 
 def as_point(name: str, value: Any) -> tuple[int, int]:
-    """Return ``value`` as an ``(x, y)`` pair of ints; ``TypeError`` when it is not one.
+    """Return ``value`` as an ``(x, y)`` pair of Python ints; ``TypeError`` when it is
+    not one. Whether it lies in the map is the core's to say (any int, however large).
 
     Examples
     --------
@@ -77,48 +91,49 @@ def as_point(name: str, value: Any) -> tuple[int, int]:
         raise TypeError(f"{name} must be an (x, y) pair of integers, not {value!r}") from None
 
 
-def _steps(inflate: int) -> int:
-    steps = operator.index(inflate)
-    if steps < 0:
-        raise ValueError(f"inflate must be 0 or more steps, not {inflate}")
-    return steps
+def plan_options(options: PlanOptions | None = None, /, **fields: Any) -> PlanOptions:
+    """``options`` (default: ``PlanOptions()``) with ``fields`` replaced.
+
+    Raises
+    ------
+    TypeError
+        ``options`` is not a :class:`PlanOptions`, or a field name is unknown.
+    ParameterError
+        A field out of its range (an unknown variant, a cost that is not positive and
+        finite, a negative ``inflate``, …).
+
+    Examples
+    --------
+    >>> plan_options(inflate=0).inflate
+    0
+    >>> plan_options(PlanOptions("pathp"), kd=1.5).diagonal_cost
+    1.5
+    """
+    if options is None:
+        options = PlanOptions()
+    elif not isinstance(options, PlanOptions):
+        raise TypeError(f"options must be a caplan.PlanOptions, not {options!r}")
+    return options.replace(**fields) if fields else options
 
 
-def _cell_size(cell_size: float | None) -> float:
-    size = 1.0 if cell_size is None else float(cell_size)
-    if not (size > 0 and np.isfinite(size)):
-        raise ValueError(f"cell_size must be a positive number of metres, not {cell_size!r}")
-    return size
-
-
-def _variant(variant: Any) -> str:
+def _variant_option(variant: str | None) -> dict[str, str]:
+    """``{"variant": variant}`` when one is given."""
+    if variant is None:
+        return {}
     if not isinstance(variant, str):
         raise TypeError(f"variant must be a string, not {variant!r}")
-    return variant
-
-
-def _cost(name: str, value: float | None) -> float | None:
-    if value is None:
-        return None
-    cost = float(value)
-    if not (cost > 0 and np.isfinite(cost)):
-        raise ValueError(f"{name} must be a positive finite cost, not {value!r}")
-    return cost
+    return {"variant": variant}
 
 
 def plan(
     grid: Any,
     start: Sequence[int],
     goal: Sequence[int],
-    variant: str = "PATHP+D+S",
+    variant: str | None = None,
     *,
-    inflate: int = 1,
-    kl: float | None = None,
-    kd: float | None = None,
-    corner_cutting: bool = True,
-    literal: bool = False,
+    options: PlanOptions | None = None,
     cell_size: float | None = None,
-    stop_at_start: bool = False,
+    **fields: Any,
 ) -> PlanResult:
     """Plan a route on ``grid`` from ``start`` to ``goal`` with one variant of the model.
 
@@ -130,31 +145,25 @@ def plan(
         ``(x, y)`` cells: x the column, y the row, origin top-left.
     variant
         ``"PATHP"``, ``"PATHP+D"`` or ``"PATHP+D+S"`` (aliases ``pathp``, ``d``, ``ds``,
-        ``pathp+d``, ``pathp+d+s``).
-    inflate
-        Enlargement steps (phase 1).
-    kl, kd
-        Lateral and diagonal costs; ``None`` means the variant's own (1/1 for PATHP,
-        1/1.5 otherwise).
-    corner_cutting
-        Whether a diagonal move may pass between two blocked orthogonal cells.
-    literal
-        The paper's literal ring-by-ring diffusion instead of the exact one.
+        ``pathp+d``, ``pathp+d+s``); ``None`` for that of ``options`` (default
+        PATHP+D+S).
+    options, **fields
+        The plan's :class:`PlanOptions`, and fields of it to replace: ``inflate``
+        (enlargement steps, default 1), ``kl`` and ``kd`` (costs, ``None`` for the
+        variant's: 1/1 for PATHP, 1/1.5 otherwise), ``corner_cutting`` (default
+        ``True``), ``diffusion`` (``"exact"``; ``"stop-at-start"`` computes only what the
+        route needs, so the route and metrics are the same and ``goal_distance`` holds
+        the exact GD of the cells reached and ``inf`` or more elsewhere; ``"literal"``
+        the paper's ring-by-ring wording).
     cell_size
         Metres per cell; ``metrics.length`` is then in metres (in cells when ``None``).
-    stop_at_start
-        Exact mode: only what the route needs. The diffusion stops once the start has
-        its GD, and with costs of a small integer ratio (the variants' own) it first
-        tries A*-like bounds, leaving out the cells no route within the bound can use.
-        The route and metrics are the same; ``goal_distance`` then holds the exact GD of
-        the cells it reached, and ``inf`` or more than their GD elsewhere.
 
     Returns
     -------
     PlanResult
         ``route`` ((N, 2) int32 ``(x, y)``, or ``None`` when there is no route),
         ``metrics``, ``goal_distance``, ``lattice``, ``shading_dropped``, ``steps``,
-        ``timings``.
+        ``timings``; ``to_dict()`` gives it JSON-ready.
 
     Raises
     ------
@@ -162,10 +171,11 @@ def plan(
         A start or goal outside the grid or on a wall or obstacle.
     InvalidMapError
         A grid that is not 2-D, empty, or holds values other than 0/1/2.
+    ParameterError
+        An unknown variant (the message names the valid ones) or an option out of range.
     TypeError
-        A grid that does not hold integers, or points that are not integer pairs.
-    ValueError
-        An unknown variant (the message names the valid ones) or a bad parameter.
+        A grid that does not hold integers, points that are not integer pairs, or an
+        unknown option.
 
     Examples
     --------
@@ -178,18 +188,9 @@ def plan(
     >>> p.metrics.distance, p.metrics.rotations
     (8.0, 3)
     """
+    chosen = plan_options(options, **_variant_option(variant), **fields)
     return _core.plan(
-        as_grid(grid),
-        as_point("start", start),
-        as_point("goal", goal),
-        _variant(variant),
-        inflate=_steps(inflate),
-        kl=_cost("kl", kl),
-        kd=_cost("kd", kd),
-        corner_cutting=bool(corner_cutting),
-        literal=bool(literal),
-        cell_size=_cell_size(cell_size),
-        stop_at_start=bool(stop_at_start),
+        as_grid(grid), as_point("start", start), as_point("goal", goal), chosen, cell_size
     )
 
 
@@ -198,19 +199,18 @@ def astar(
     start: Sequence[int],
     goal: Sequence[int],
     *,
-    inflate: int = 1,
-    kl: float = 1.0,
-    kd: float = 1.5,
-    corner_cutting: bool = True,
+    options: PlanOptions | None = None,
     cell_size: float | None = None,
+    **fields: Any,
 ) -> PlanResult:
     """Plan with an optimal 8-connected A* instead of the CA model, for comparison.
 
     Same lattice as PATHP+D (``inflate`` enlargement steps, walls and obstacles
-    distinct, no shading) and the same costs; the heuristic is the octile distance with
-    those costs (consistent, so the route is optimal). The search runs from the goal,
-    so ``goal_distance`` holds the exact goal distance of the cells it closed (``inf``
-    elsewhere); ``steps["diffuse"]`` counts the cells expanded. ``variant`` is ``"A*"``.
+    distinct, no shading) and the costs of the options (the variant's unless ``kl`` or
+    ``kd`` are given). The heuristic never overestimates for any positive costs, so the
+    route is optimal. The search runs from the goal, so ``goal_distance`` holds the
+    exact goal distance of the cells it closed (``inf`` elsewhere); ``steps["diffuse"]``
+    counts the cells expanded. ``variant`` is ``"A*"``.
 
     Examples
     --------
@@ -220,15 +220,9 @@ def astar(
     >>> a.metrics.cost == caplan.plan(grid, (0, 0), (9, 5), "PATHP+D", inflate=0).metrics.cost
     True
     """
+    chosen = plan_options(options, **fields)
     return _core.astar(
-        as_grid(grid),
-        as_point("start", start),
-        as_point("goal", goal),
-        inflate=_steps(inflate),
-        kl=_cost("kl", kl),
-        kd=_cost("kd", kd),
-        corner_cutting=bool(corner_cutting),
-        cell_size=_cell_size(cell_size),
+        as_grid(grid), as_point("start", start), as_point("goal", goal), chosen, cell_size
     )
 
 
@@ -236,8 +230,9 @@ def astar(
 class Trace:
     """A plan with the frames of its phases, for animations.
 
-    ``frames`` is uint8 ``[frame, y, x]``: SPEC §1 states, plus 8 (GD set by a lateral
-    update in this frame), 9 (by a diagonal update), 10 (GD set earlier), 11 (route).
+    ``frames`` is uint8 ``[frame, y, x]``: the cell codes of docs/model.md §1, plus 8
+    (GD set by a lateral update in this frame), 9 (by a diagonal update), 10 (GD set
+    earlier), 11 (route).
     """
 
     result: PlanResult
@@ -249,15 +244,12 @@ def trace(
     grid: Any,
     start: Sequence[int],
     goal: Sequence[int],
-    variant: str = "PATHP+D+S",
+    variant: str | None = None,
     *,
-    inflate: int = 1,
-    kl: float | None = None,
-    kd: float | None = None,
-    corner_cutting: bool = True,
-    literal: bool = False,
+    options: PlanOptions | None = None,
     cell_size: float | None = None,
     max_frames: int = 300,
+    **fields: Any,
 ) -> Trace:
     """Plan like :func:`plan` and record frames: the map, each enlargement and ECR step,
     the diffusion wave and the route being built (steps are grouped past ``max_frames``).
@@ -269,18 +261,14 @@ def trace(
     >>> t.labels[0], t.frames.shape[1:]
     ('map', (4, 6))
     """
+    chosen = plan_options(options, **_variant_option(variant), **fields)
     result, frames, labels = _core.trace(
         as_grid(grid),
         as_point("start", start),
         as_point("goal", goal),
-        _variant(variant),
-        inflate=_steps(inflate),
-        kl=_cost("kl", kl),
-        kd=_cost("kd", kd),
-        corner_cutting=bool(corner_cutting),
-        literal=bool(literal),
-        cell_size=_cell_size(cell_size),
-        max_frames=max(8, operator.index(max_frames)),
+        chosen,
+        cell_size,
+        max(8, operator.index(max_frames)),
     )
     return Trace(result, frames, tuple(labels))
 
@@ -289,29 +277,16 @@ def goal_distance(
     grid: Any,
     goal: Sequence[int],
     *,
-    kl: float = 1.0,
-    kd: float = 1.5,
-    inflate: int = 0,
-    corner_cutting: bool = True,
-    literal: bool = False,
+    options: PlanOptions | None = None,
+    **fields: Any,
 ) -> np.ndarray:
     """Return the goal-distance field alone, without planning a route.
 
     Useful to plan many starts to one goal: the route from any start descends this
-    field. Walls and obstacles are distinct and nothing is shaded (as PATHP+D).
-
-    Parameters
-    ----------
-    grid
-        2-D integer array ``[y, x]``: 0 free, 1 wall, 2 obstacle.
-    goal
-        ``(x, y)`` of the goal.
-    kl, kd
-        Lateral and diagonal costs.
-    inflate
-        Enlargement steps applied first.
-    corner_cutting, literal
-        As for :func:`plan`; literal mode here spreads over every reachable cell.
+    field. Walls and obstacles are distinct and nothing is shaded (as PATHP+D); the
+    costs are the options' (1/1.5 by default). Unlike :func:`plan`, the map is not
+    enlarged unless asked: without ``options``, ``inflate`` is 0. Literal diffusion
+    here spreads over every reachable cell.
 
     Returns
     -------
@@ -325,12 +300,45 @@ def goal_distance(
     array([[0. , 1. , 2. ],
            [1. , 1.5, 2.5]])
     """
-    return _core.goal_distance(
-        as_grid(grid),
-        as_point("goal", goal),
-        kl=_cost("kl", kl),
-        kd=_cost("kd", kd),
-        inflate=_steps(inflate),
-        corner_cutting=bool(corner_cutting),
-        literal=bool(literal),
-    )
+    chosen = plan_options(PlanOptions(inflate=0) if options is None else options, **fields)
+    return _core.goal_distance(as_grid(grid), as_point("goal", goal), chosen)
+
+
+def preprocess(grid: Any, *, options: PlanOptions | None = None, **fields: Any) -> np.ndarray:
+    """Return the lattice of phases 1 and 2 of the options' variant, without start or
+    goal: uint8 ``[y, x]`` codes of docs/model.md §1. Its free cells (0) are those a
+    route may use whatever the endpoints.
+
+    Examples
+    --------
+    >>> import numpy as np, caplan
+    >>> grid = np.zeros((3, 3), np.uint8)
+    >>> grid[1, 1] = 2
+    >>> caplan.preprocess(grid, variant="PATHP+D").tolist()
+    [[4, 4, 4], [4, 2, 4], [4, 4, 4]]
+    """
+    return _core.preprocess(as_grid(grid), plan_options(options, **fields))
+
+
+def border_walls(grid: Any) -> np.ndarray:
+    """Return ``grid`` with the blocked regions that touch its border as walls (1) and
+    the other blocked cells as obstacles (2): how maps without a wall class tell them
+    apart (docs/model.md §11).
+
+    Examples
+    --------
+    >>> border_walls([[2, 0, 0], [0, 0, 0], [0, 2, 0]]).tolist()
+    [[1, 0, 0], [0, 0, 0], [0, 1, 0]]
+    """
+    return _core.border_walls(as_grid(grid))
+
+
+def canonical_variant(name: str) -> str:
+    """The canonical name of a variant name or alias (``ParameterError`` for others).
+
+    Examples
+    --------
+    >>> canonical_variant("ds")
+    'PATHP+D+S'
+    """
+    return _core.canonical_variant(name)

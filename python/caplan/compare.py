@@ -1,4 +1,5 @@
-"""Comparison runs (SPEC §8): many (start, goal) pairs planned with several variants.
+"""Comparison runs (docs/model.md §8): many (start, goal) pairs planned with several
+variants.
 
 This module returns rows of data; the command line prints them. Points are ``(x, y)``.
 """
@@ -13,8 +14,8 @@ from typing import Any
 import numpy as np
 
 from caplan import _core
-from caplan.api import VARIANTS, as_grid
-from caplan.errors import CaplanError
+from caplan.api import VARIANTS, PlanOptions, as_grid, canonical_variant, plan_options
+from caplan.errors import CaplanError, ParameterError
 
 Pair = tuple[tuple[int, int], tuple[int, int]]
 
@@ -93,6 +94,31 @@ class Comparison:
             effect["distance_changed"] += shaded["distance"] != plain["distance"]
         return effect
 
+    def to_dict(self) -> dict[str, Any]:
+        """The runs, totals, change against PATHP and shading effect, JSON-ready."""
+        return {
+            "variants": list(self.variants),
+            "options": self.options,
+            "runs": [
+                {
+                    "run": run.index,
+                    "start": list(run.start),
+                    "goal": list(run.goal),
+                    "results": {
+                        variant: {
+                            **{key: value for key, value in result.items() if key != "route"},
+                            "route": None if result["route"] is None else result["route"].tolist(),
+                        }
+                        for variant, result in run.results.items()
+                    },
+                }
+                for run in self.runs
+            ],
+            "totals": self.totals(),
+            "change_against_pathp_percent": self.change_against("PATHP"),
+            "shading_effect": self.shading_effect(),
+        }
+
     def rows(self) -> list[dict[str, Any]]:
         """One flat row per run and variant (for CSV and JSON)."""
         rows = []
@@ -129,21 +155,22 @@ def canonical_variants(names: Sequence[str]) -> tuple[str, ...]:
     """
     seen: list[str] = []
     for name in names:
-        canonical = _core.canonical_variant(name)
+        canonical = canonical_variant(name)
         if canonical not in seen:
             seen.append(canonical)
     if not seen:
-        raise ValueError(f"no variant given; valid variants: {', '.join(VARIANTS)}")
+        raise ParameterError(f"no variant given; valid variants: {', '.join(VARIANTS)}")
     return tuple(seen)
 
 
-def candidate_cells(grid: Any, variants: Sequence[str], inflate: int) -> np.ndarray:
+def candidate_cells(grid: Any, variants: Sequence[str], options: PlanOptions) -> np.ndarray:
     """``(x, y)`` of the cells free after the most restrictive preprocessing of the
-    variants (phases 1 and 2 of each), as an ``(N, 2)`` array."""
+    variants (phases 1 and 2 of each, with the other ``options``), as an ``(N, 2)``
+    array."""
     cells = as_grid(grid)
     free = np.ones(cells.shape, bool)
     for variant in variants:
-        free &= _core.preprocess(cells, variant, inflate=inflate) == 0
+        free &= _core.preprocess(cells, options.replace(variant=variant)) == 0
     ys, xs = np.nonzero(free)
     return np.stack([xs, ys], axis=1)
 
@@ -152,16 +179,19 @@ def _plan_pairs(
     cells: np.ndarray,
     pairs: list[Pair],
     variants: tuple[str, ...],
-    options: dict[str, Any],
+    options: PlanOptions,
+    cell_size: float | None,
     progress: Callable[[int], None] | None,
 ) -> list[dict[str, dict[str, Any]]]:
     """Per pair, ``{variant: result}``, planned in chunks so progress can be shown."""
+    # The summaries hold no field, so an exact diffusion may stop once the start has
+    # its GD: the route is the same.
+    if options.diffusion == "exact":
+        options = options.replace(diffusion="stop-at-start")
     out: list[dict[str, dict[str, Any]]] = []
     for first in range(0, len(pairs), CHUNK_PAIRS):
         chunk = pairs[first : first + CHUNK_PAIRS]
-        # The summaries hold no field, so the diffusion may stop once the start has its
-        # GD: the route is the same.
-        plans = _core.plan_many(cells, chunk, list(variants), stop_at_start=True, **options)
+        plans = _core.plan_many(cells, chunk, list(variants), options, cell_size)
         for offset in range(len(chunk)):
             results = {}
             for plan in plans[offset * len(variants) : (offset + 1) * len(variants)]:
@@ -182,20 +212,20 @@ def compare(
     pairs: int | Sequence[Pair] = 50,
     seed: int = 0,
     variants: Sequence[str] = VARIANTS,
-    inflate: int = 1,
-    kl: float | None = None,
-    kd: float | None = None,
-    corner_cutting: bool = True,
-    literal: bool = False,
+    options: PlanOptions | None = None,
     cell_size: float | None = None,
     progress: Callable[[int], None] | None = None,
+    **fields: Any,
 ) -> Comparison:
-    """Plan pairs with every variant and collect the runs (SPEC §8).
+    """Plan pairs with every variant and collect the runs (docs/model.md §8).
 
     Parameters
     ----------
     grid
         2-D integer array ``[y, x]``: 0 free, 1 wall, 2 obstacle.
+    options, **fields
+        The plan options (as for :func:`caplan.plan`; the variant is each of
+        ``variants`` in turn).
     pairs
         A number of random pairs, drawn (seeded) uniformly from the cells free after
         the most restrictive preprocessing of the variants, start ≠ goal, keeping only
@@ -219,19 +249,16 @@ def compare(
     """
     cells = as_grid(grid)
     names = canonical_variants(list(variants))
-    steps = operator.index(inflate)
-    options = {
-        "inflate": steps,
-        "kl": None if kl is None else float(kl),
-        "kd": None if kd is None else float(kd),
-        "corner_cutting": bool(corner_cutting),
-        "literal": bool(literal),
+    chosen = plan_options(options, **fields)
+    settings = {
+        **{key: value for key, value in chosen.to_dict().items() if key != "variant"},
         "cell_size": 1.0 if cell_size is None else float(cell_size),
+        "seed": seed,
+        "variants": list(names),
     }
-    settings = {**options, "seed": seed, "variants": list(names)}
     if not isinstance(pairs, int):
         explicit = [((int(s[0]), int(s[1])), (int(g[0]), int(g[1]))) for s, g in pairs]
-        results = _plan_pairs(cells, explicit, names, options, progress)
+        results = _plan_pairs(cells, explicit, names, chosen, cell_size, progress)
         runs = [
             Run(index, start, goal, result)
             for index, ((start, goal), result) in enumerate(zip(explicit, results, strict=True))
@@ -240,8 +267,8 @@ def compare(
 
     wanted = operator.index(pairs)
     if wanted < 1:
-        raise ValueError(f"pairs must be at least 1, not {pairs}")
-    candidates = candidate_cells(cells, names, steps)
+        raise ParameterError(f"pairs must be at least 1, not {pairs}")
+    candidates = candidate_cells(cells, names, chosen)
     if len(candidates) < 2:
         raise CaplanError(
             f"the map has {len(candidates)} free cell(s) after preprocessing; "
@@ -264,7 +291,9 @@ def compare(
         ]
         attempts += len(batch_pairs)
         for (start, goal), results in zip(
-            batch_pairs, _plan_pairs(cells, batch_pairs, names, options, None), strict=True
+            batch_pairs,
+            _plan_pairs(cells, batch_pairs, names, chosen, cell_size, None),
+            strict=True,
         ):
             if len(runs) < wanted and all(result["found"] for result in results.values()):
                 runs.append(Run(len(runs), start, goal, results))
