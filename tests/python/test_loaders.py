@@ -81,8 +81,8 @@ class TestGreyscale:
         path = tmp_path / "grey.png"
         Image.fromarray(levels, "L").save(path)
         # p = (255 - v) / 255: occupied above 0.65, free below 0.196, unknown between.
-        assert load_map(path).grid.tolist() == [[2, 2, 2, 2, 0, 0]]
-        assert load_map(path, unknown="free").grid.tolist() == [[2, 2, 0, 0, 0, 0]]
+        assert load_map(path, walls="none").grid.tolist() == [[2, 2, 2, 2, 0, 0]]
+        assert load_map(path, walls="none", unknown="free").grid.tolist() == [[2, 2, 0, 0, 0, 0]]
         assert load_map(path).format == "greyscale"
 
 
@@ -102,18 +102,18 @@ class TestRos:
             "image: map.pgm\nresolution: 0.05\norigin: [-1.5, 2, 0.0]\nnegate: 0\n"
             "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
         )
-        data = load_map(plain)
+        data = load_map(plain, walls="none")
         assert data.grid.tolist() == [[2, 2, 0]]
         assert (data.cell_size, data.origin, data.format) == (0.05, (-1.5, 2.0, 0.0), "ros")
         negated = write_ros(
             tmp_path, levels, "image: map.pgm\nresolution: 0.05\nnegate: 1  # white occupied\n"
         )
-        assert load_map(negated).grid.tolist() == [[0, 2, 2]]
+        assert load_map(negated, walls="none").grid.tolist() == [[0, 2, 2]]
 
     def test_raw_mode(self, tmp_path):
         levels = np.array([[0, 50, 100, 255]])
         path = write_ros(tmp_path, levels, "image: map.pgm\nresolution: 1\nmode: raw\n")
-        assert load_map(path, unknown="free").grid.tolist() == [[0, 0, 2, 0]]
+        assert load_map(path, walls="none", unknown="free").grid.tolist() == [[0, 0, 2, 0]]
 
     def test_missing_image_and_keys(self, tmp_path):
         path = tmp_path / "map.yaml"
@@ -139,7 +139,7 @@ class TestRos:
     )
     def test_shared_ros_maps(self, shared_data, folder, yaml, size, resolution):
         path = shared_data / "ros" / folder / yaml
-        data = load_map(path)
+        data = load_map(path, walls="none")
         assert data.grid.shape == (size[1], size[0])
         assert data.cell_size == resolution
         with Image.open(next(path.parent.glob("*.pgm"))) as image:
@@ -149,7 +149,7 @@ class TestRos:
         free = probability < keys["free_thresh"]
         assert ((data.grid == 0) == free).all()
         assert set(np.unique(data.grid)) <= {0, 2}
-        with_unknown_free = load_map(path, unknown="free")
+        with_unknown_free = load_map(path, walls="none", unknown="free")
         occupied = probability > keys["occupied_thresh"]
         assert ((with_unknown_free.grid == 2) == occupied).all()
 
@@ -181,7 +181,7 @@ class TestBorderWalls:
         path.write_text(
             "type octile\nheight 5\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@.....\n@@@@@@\n"
         )
-        assert (load_map(path).grid == 1).sum() == 0
+        assert (load_map(path, walls="none").grid == 1).sum() == 0
         walls = load_map(path, walls="border").grid
         assert walls[0].tolist() == [1] * 6
         assert walls[2, 2:4].tolist() == [2, 2]  # the inner block stays an obstacle
