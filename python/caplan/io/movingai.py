@@ -179,8 +179,8 @@ def read_movingai_scen(path: PathOrFile) -> list[Scenario]:
     Parameters
     ----------
     path : str, os.PathLike or file object
-        The file to read. A file object opened in text or binary mode (or an
-        ``io.StringIO``/``io.BytesIO``) is read from its current position.
+        The file, or a text or binary file object read from its current position,
+        as for :func:`read_movingai_map`.
 
     Returns
     -------
@@ -194,13 +194,13 @@ def read_movingai_scen(path: PathOrFile) -> list[Scenario]:
         If the version is not 1 or a line is malformed (the message names
         the line number).
     FileNotFoundError
-        If the file does not exist.
+        If there is no such file.
 
     Examples
     --------
-    >>> import io
+    >>> from io import StringIO
     >>> text = "version 1\\n0\\tarena.map\\t49\\t49\\t19\\t26\\t19\\t29\\t3.00000000\\n"
-    >>> [scenario] = read_movingai_scen(io.StringIO(text))
+    >>> [scenario] = read_movingai_scen(StringIO(text))
     >>> scenario.start, scenario.goal, scenario.optimal_length
     ((19, 26), (19, 29), 3.0)
     >>> scenario.map_name, scenario.width, scenario.height
