@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from caplan.errors import CaplanError, InvalidMapError
-from caplan.io import Scenario, read_movingai_map, read_movingai_scen
+from caplan.io import MOVINGAI_CODES, Scenario, read_movingai_map, read_movingai_scen
 
 TINY_MAP = "type octile\nheight 3\nwidth 4\nmap\n.@T.\nGSWO\n....\n"
 TINY_GRID = np.array([[0, 2, 2, 0], [0, 0, 2, 2], [0, 0, 0, 0]], dtype=np.uint8)
@@ -401,48 +401,55 @@ def test_scen_error_classes(tmp_path: Path) -> None:
 
 # --- the real Moving AI files (sizes and counts from the data's SOURCES.md) ---------------
 
-#: (file, width, height, scenarios) as listed in SOURCES.md.
-MOVINGAI_FILES = [
-    ("bg512/AR0011SR.map", 512, 512, 2180),
-    ("dao/arena.map", 49, 49, 130),
-    ("dao/brc202d.map", 530, 481, 2550),
-    ("dao/den312d.map", 65, 81, 290),
-    ("dao/den520d.map", 256, 257, 870),
-    ("dao/lak303d.map", 194, 194, 1040),
-    ("maze/maze512-1-0.map", 512, 512, 12120),
-    ("maze/maze512-32-0.map", 512, 512, 6170),
-    ("random/random512-10-0.map", 512, 512, 1780),
-    ("random/random512-40-0.map", 512, 512, 3170),
-    ("room/32room_000.map", 512, 512, 2130),
-    ("room/8room_000.map", 512, 512, 2140),
-    ("sc1/AcrosstheCape.map", 768, 768, 3150),
-    ("street/Berlin_0_256.map", 256, 256, 930),
-    ("street/Berlin_1_1024.map", 1024, 1024, 3920),
-    ("wc3maps512/dustwallowkeys.map", 512, 512, 1690),
-    ("wc3maps512/plaguelands.map", 512, 512, 1600),
-]
+#: file: (width, height, scenarios) as listed in SOURCES.md, for every map of the full set.
+MOVINGAI_FILES = {
+    "bg512/AR0011SR.map": (512, 512, 2180),
+    "dao/arena.map": (49, 49, 130),
+    "dao/brc202d.map": (530, 481, 2550),
+    "dao/den312d.map": (65, 81, 290),
+    "dao/den520d.map": (256, 257, 870),
+    "dao/lak303d.map": (194, 194, 1040),
+    "maze/maze512-1-0.map": (512, 512, 12120),
+    "maze/maze512-32-0.map": (512, 512, 6170),
+    "random/random512-10-0.map": (512, 512, 1780),
+    "random/random512-40-0.map": (512, 512, 3170),
+    "room/32room_000.map": (512, 512, 2130),
+    "room/8room_000.map": (512, 512, 2140),
+    "sc1/AcrosstheCape.map": (768, 768, 3150),
+    "street/Berlin_0_256.map": (256, 256, 930),
+    "street/Berlin_1_1024.map": (1024, 1024, 3920),
+    "wc3maps512/dustwallowkeys.map": (512, 512, 1690),
+    "wc3maps512/plaguelands.map": (512, 512, 1600),
+}
 
 
-@pytest.mark.parametrize(
-    ("name", "width", "height", "count"), MOVINGAI_FILES, ids=[row[0] for row in MOVINGAI_FILES]
-)
-def test_real_files(shared_data: Path, name: str, width: int, height: int, count: int) -> None:
-    map_path = shared_data / "movingai" / name
-    if not map_path.is_file():
-        pytest.skip(f"{name} is not in the external test data")
-    grid = read_movingai_map(map_path)
+def name_of(map_path: Path) -> str:
+    """The map's name as SOURCES.md lists it: family/file."""
+    return f"{map_path.parent.name}/{map_path.name}"
+
+
+def grid_characters(map_path: Path, shape: tuple[int, int]) -> np.ndarray:
+    """The raw grid characters of a Moving AI file (its header has four lines)."""
+    rows = [row.rstrip(b"\r") for row in map_path.read_bytes().split(b"\n")[4:] if row.strip()]
+    return np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(shape)
+
+
+def test_real_files(movingai_map: Path) -> None:
+    assert name_of(movingai_map) in MOVINGAI_FILES, f"{movingai_map} is not in SOURCES.md"
+    width, height, count = MOVINGAI_FILES[name_of(movingai_map)]
+    grid = read_movingai_map(movingai_map)
     assert grid.shape == (height, width)
     assert grid.dtype == np.uint8
     assert set(np.unique(grid).tolist()) <= {0, 2}
 
-    raw = map_path.read_bytes()
+    raw = movingai_map.read_bytes()
     body = raw.split(b"map", 1)[1]
     passable = sum(body.count(character) for character in (b".", b"G", b"S"))
     assert int(np.count_nonzero(grid == 0)) == passable
 
-    scenarios = read_movingai_scen(map_path.with_name(map_path.name + ".scen"))
+    scenarios = read_movingai_scen(movingai_map.with_name(movingai_map.name + ".scen"))
     assert len(scenarios) == count
-    assert {scenario.map_name for scenario in scenarios} == {map_path.name}
+    assert {scenario.map_name for scenario in scenarios} == {movingai_map.name}
     assert {(scenario.width, scenario.height) for scenario in scenarios} == {(width, height)}
     starts = np.array([scenario.start for scenario in scenarios])
     goals = np.array([scenario.goal for scenario in scenarios])
@@ -453,24 +460,27 @@ def test_real_files(shared_data: Path, name: str, width: int, height: int, count
     assert buckets == sorted(buckets)
 
 
-def test_real_street_map_crlf_matches_lf(shared_data: Path, tmp_path: Path) -> None:
-    map_path = shared_data / "movingai" / "street" / "Berlin_0_256.map"
-    if not map_path.is_file():
-        pytest.skip("street/Berlin_0_256.map is not in the external test data")
-    raw = map_path.read_bytes()
-    assert b"\r\n" in raw
-    converted = write(tmp_path, "berlin-lf.map", raw.replace(b"\r\n", b"\n") + b"\n")
-    np.testing.assert_array_equal(read_movingai_map(map_path), read_movingai_map(converted))
+def test_real_line_endings(movingai_map: Path, tmp_path: Path) -> None:
+    """Street maps are CRLF files whose last row has no CR (SOURCES.md), the others LF;
+    both read the same as the file with LF line ends."""
+    raw = movingai_map.read_bytes()
+    street = movingai_map.parent.name == "street"
+    assert (b"\r\n" in raw) == street
+    if street:
+        assert not raw.endswith(b"\r\n")
+    converted = write(tmp_path, "lf.map", raw.replace(b"\r\n", b"\n") + b"\n")
+    np.testing.assert_array_equal(read_movingai_map(movingai_map), read_movingai_map(converted))
 
 
-def test_real_wc3_terrain(shared_data: Path) -> None:
-    map_path = shared_data / "movingai" / "wc3maps512" / "dustwallowkeys.map"
-    if not map_path.is_file():
-        pytest.skip("wc3maps512/dustwallowkeys.map is not in the external test data")
-    lines = map_path.read_bytes().split(b"\n")[4:]
-    grid = read_movingai_map(map_path)
-    characters = np.frombuffer(b"".join(lines), dtype=np.uint8).reshape(grid.shape)
-    for character, code in ((b"S", 0), (b"W", 2), (b"T", 2), (b".", 0), (b"@", 2)):
+def test_real_terrain(movingai_map: Path) -> None:
+    """The maps hold `.` with `@` or `T`; only the wc3maps512 maps hold `S` and `W`, and
+    no map `G` or `O` (SOURCES.md); each becomes its code."""
+    grid = read_movingai_map(movingai_map)
+    characters = grid_characters(movingai_map, grid.shape)
+    present = {chr(value) for value in np.unique(characters)}
+    assert "." in present and present & {"@", "T"}
+    assert present <= {".", "@", "T", "S", "W"}
+    assert ({"S", "W"} <= present) == (movingai_map.parent.name == "wc3maps512")
+    for character in present:
         cells = characters == ord(character)
-        assert cells.any(), f"{character!r} not in the map"
-        assert (grid[cells] == code).all()
+        assert (grid[cells] == MOVINGAI_CODES[character]).all(), character

@@ -85,11 +85,10 @@ def spread_sample(scenarios: Sequence[Scenario], size: int, seed: int) -> list[i
     return sorted(generator.choice(by_bucket[buckets[pick]]) for pick in picks)
 
 
-def load(shared_data: Path, movingai_map: str) -> tuple[np.ndarray, list[Scenario]]:
-    map_path = shared_data / "movingai" / movingai_map
+def load(map_path: Path) -> tuple[np.ndarray, list[Scenario]]:
     grid = read_movingai_map(map_path)
     scenarios = read_movingai_scen(map_path.with_name(map_path.name + ".scen"))
-    assert scenarios, f"{movingai_map} has no scenarios"
+    assert scenarios, f"{map_path} has no scenarios"
     height, width = grid.shape
     for scenario in scenarios:
         assert (scenario.width, scenario.height) == (width, height)
@@ -111,14 +110,15 @@ def test_sample_spreads_over_buckets() -> None:
     assert picks == spread_sample(scenarios, SAMPLE_SIZE, seed=1)
 
 
-def test_sample(shared_data: Path, movingai_map: str) -> None:
-    grid, scenarios = load(shared_data, movingai_map)
-    seed = SAMPLE_SEED ^ zlib.crc32(movingai_map.encode())
+def test_sample(movingai_map: Path) -> None:
+    grid, scenarios = load(movingai_map)
+    name = f"{movingai_map.parent.name}/{movingai_map.name}"
+    seed = SAMPLE_SEED ^ zlib.crc32(name.encode())
     picks = spread_sample(scenarios, SAMPLE_SIZE, seed)
     assert len(picks) >= min(SAMPLE_SIZE, len({s.bucket for s in scenarios}))
     problems = [check_scenario(grid, scenarios[index], index + 1) for index in picks]
     failed = [problem for problem in problems if problem]
-    assert not failed, f"{movingai_map}: {len(failed)}/{len(picks)} wrong:\n" + "\n".join(failed)
+    assert not failed, f"{name}: {len(failed)}/{len(picks)} wrong:\n" + "\n".join(failed)
 
 
 #: Scenarios planned per call of the parallel batch planner in the slow run.
@@ -158,12 +158,12 @@ def check_batch(grid: np.ndarray, scenarios: Sequence[Scenario], first: int) -> 
 
 
 @pytest.mark.slow
-def test_every_scenario(shared_data: Path, movingai_map: str) -> None:
-    grid, scenarios = load(shared_data, movingai_map)
+def test_every_scenario(full_movingai_map: Path) -> None:
+    grid, scenarios = load(full_movingai_map)
     clock = time.perf_counter()
     failed = []
     for first in range(0, len(scenarios), BATCH):
         failed.extend(check_batch(grid, scenarios[first : first + BATCH], first))
     seconds = time.perf_counter() - clock
-    summary = f"{movingai_map}: {len(failed)}/{len(scenarios)} wrong in {seconds:.1f} s"
+    summary = f"{full_movingai_map}: {len(failed)}/{len(scenarios)} wrong in {seconds:.1f} s"
     assert not failed, summary + ":\n" + "\n".join(failed[:20])
