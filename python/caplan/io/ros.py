@@ -63,10 +63,12 @@ def read_ros_yaml(path: str | os.PathLike[str]) -> dict[str, Any]:
     """
     source = os.fspath(path)
     document = _parse(source)
+    if document is None:
+        raise InvalidMapError(f"{source}: the map yaml is empty (it needs image and resolution)")
     if not isinstance(document, dict):
         raise InvalidMapError(
             f"{source}: the map yaml must be a mapping of keys (image: ..., resolution: ...), "
-            f"not {type(document).__name__}"
+            f"not a {type(document).__name__}"
         )
     for key in _REQUIRED:
         if key not in document:
@@ -136,14 +138,20 @@ def _parse(source: str) -> object:
 
 
 def _number(source: str, key: str, value: object) -> float:
-    """A finite number; strings too, since YAML 1.1 reads ``5e-2`` as one."""
-    number = math.nan
-    if isinstance(value, (int, float, str)) and not isinstance(value, bool):
-        with contextlib.suppress(ValueError, OverflowError):
-            number = float(value)
-    if not math.isfinite(number):
+    number = _finite(value)
+    if number is None:
         raise InvalidMapError(f"{source}: {key} must be a finite number, not {value!r}")
     return number
+
+
+def _finite(value: object) -> float | None:
+    """A finite number, or None; strings too, since YAML 1.1 reads ``5e-2`` as one."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        return None
+    number = math.nan
+    with contextlib.suppress(ValueError, OverflowError):
+        number = float(value)
+    return number if math.isfinite(number) else None
 
 
 def _threshold(source: str, key: str, document: dict[str, Any], default: float) -> float:
@@ -154,12 +162,13 @@ def _threshold(source: str, key: str, document: dict[str, Any], default: float) 
 
 
 def _origin(source: str, value: object) -> tuple[float, float, float]:
-    if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise InvalidMapError(
-            f"{source}: origin must be a list of three numbers [x, y, yaw], not {value!r}"
-        )
-    x, y, yaw = (_number(source, "origin", item) for item in value)
-    return x, y, yaw
+    if isinstance(value, (list, tuple)) and len(value) == 3:
+        x, y, yaw = (_finite(item) for item in value)
+        if x is not None and y is not None and yaw is not None:
+            return x, y, yaw
+    raise InvalidMapError(
+        f"{source}: origin must be a list of three finite numbers [x, y, yaw], not {value!r}"
+    )
 
 
 def _negate(source: str, value: object) -> bool:
