@@ -108,15 +108,13 @@ def read_ros(source: str, options: ReadOptions) -> MapData:
         raise InvalidMapError(f"{source}: image {keys['image']!r} is a folder, not an image")
     with open_image(image_path, options.max_cells) as image:
         levels, full_scale = grey_levels(image, image_path)
-    thresholds = {
-        "occupied": keys["occupied_thresh"],
-        "free": keys["free_thresh"],
-        "unknown": options.unknown,
-    }
+    occupied, free, unknown = keys["occupied_thresh"], keys["free_thresh"], options.unknown
     if keys["mode"] == "raw":
-        grid = raw(levels, full_scale, **thresholds)
+        grid = raw(levels, full_scale, occupied=occupied, free=free, unknown=unknown)
     else:
-        grid = trinary(levels, full_scale, negate=keys["negate"], **thresholds)
+        grid = trinary(
+            levels, full_scale, negate=keys["negate"], occupied=occupied, free=free, unknown=unknown
+        )
     return MapData(
         grid, cell_size=keys["resolution"], source=source, format="ros", origin=keys["origin"]
     )
