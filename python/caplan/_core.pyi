@@ -1,15 +1,85 @@
 """Type stubs of the compiled core. Points are (x, y); arrays are indexed [y, x]."""
 
+from typing import Any, final
+
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "CaplanError",
+    "Contact",
+    "Controller",
+    "EndpointError",
+    "Fix",
+    "InvalidMapError",
+    "Metrics",
+    "Navigator",
+    "Noise",
+    "ParameterError",
+    "PlanOptions",
+    "PlanResult",
+    "Robot",
+    "RoutePlan",
+    "Run",
+    "SimulationOptions",
+    "Summary",
+    "__version__",
+    "astar",
+    "border_walls",
+    "canonical_variant",
+    "goal_distance",
+    "noise_models",
+    "plan",
+    "plan_many",
+    "preprocess",
+    "simulate",
+    "solid_boxes",
+    "trace",
+    "variant_table",
+]
 
 __version__: str
 
 class CaplanError(ValueError): ...
 class InvalidMapError(CaplanError): ...
 class EndpointError(CaplanError): ...
-class ConvergenceError(CaplanError): ...
+class ParameterError(CaplanError): ...
 
+_Point = tuple[int, int]
+_Grid = npt.NDArray[np.uint8]
+
+@final
+class PlanOptions:
+    def __new__(
+        cls,
+        variant: str = "PATHP+D+S",
+        *,
+        inflate: int | None = None,
+        kl: float | None = None,
+        kd: float | None = None,
+        corner_cutting: bool = True,
+        diffusion: str = "exact",
+    ) -> PlanOptions: ...
+    @property
+    def variant(self) -> str: ...
+    @property
+    def inflate(self) -> int: ...
+    @property
+    def kl(self) -> float | None: ...
+    @property
+    def kd(self) -> float | None: ...
+    @property
+    def corner_cutting(self) -> bool: ...
+    @property
+    def diffusion(self) -> str: ...
+    @property
+    def lateral_cost(self) -> float: ...
+    @property
+    def diagonal_cost(self) -> float: ...
+    def replace(self, **changes: Any) -> PlanOptions: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
 class Metrics:
     @property
     def distance(self) -> float: ...
@@ -18,26 +88,25 @@ class Metrics:
     @property
     def length(self) -> float: ...
     @property
-    @property
     def moves(self) -> int: ...
     @property
     def lateral(self) -> int: ...
     @property
     def diagonal(self) -> int: ...
     @property
-    @property
     def rotations(self) -> int: ...
     @property
     def turning_deg(self) -> float: ...
     def to_dict(self) -> dict[str, float | int]: ...
 
+@final
 class PlanResult:
     @property
     def variant(self) -> str: ...
     @property
-    def start(self) -> tuple[int, int]: ...
+    def start(self) -> _Point: ...
     @property
-    def goal(self) -> tuple[int, int]: ...
+    def goal(self) -> _Point: ...
     @property
     def found(self) -> bool: ...
     @property
@@ -58,120 +127,305 @@ class PlanResult:
     def enlarged_cells(self) -> int: ...
     @property
     def shaded_cells(self) -> int: ...
+    def to_dict(self) -> dict[str, Any]: ...
 
 def plan(
-    grid: npt.NDArray[np.uint8],
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    variant: str,
-    *,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    corner_cutting: bool,
-    literal: bool,
-    cell_size: float,
-    stop_at_start: bool,
+    grid: _Grid, start: _Point, goal: _Point, options: PlanOptions, cell_size: float | None = None
 ) -> PlanResult: ...
-def variants() -> list[str]: ...
-def variant_table() -> list[dict[str, object]]: ...
-def canonical_variant(name: str) -> str: ...
-def plan_many(
-    grid: npt.NDArray[np.uint8],
-    pairs: list[tuple[tuple[int, int], tuple[int, int]]],
-    variants: list[str],
-    *,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    corner_cutting: bool,
-    literal: bool,
-    cell_size: float,
-    stop_at_start: bool = False,
-) -> list[dict[str, object]]: ...
-def preprocess(
-    grid: npt.NDArray[np.uint8], variant: str, *, inflate: int
-) -> npt.NDArray[np.uint8]: ...
-def goal_distance(
-    grid: npt.NDArray[np.uint8],
-    goal: tuple[int, int],
-    *,
-    kl: float,
-    kd: float,
-    inflate: int,
-    corner_cutting: bool,
-    literal: bool,
-) -> npt.NDArray[np.float64]: ...
 def trace(
-    grid: npt.NDArray[np.uint8],
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    variant: str,
-    *,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    corner_cutting: bool,
-    literal: bool,
-    cell_size: float,
-    max_frames: int,
+    grid: _Grid,
+    start: _Point,
+    goal: _Point,
+    options: PlanOptions,
+    cell_size: float | None = None,
+    max_frames: int = 300,
 ) -> tuple[PlanResult, npt.NDArray[np.uint8], list[str]]: ...
-def border_walls(grid: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]: ...
 def astar(
-    grid: npt.NDArray[np.uint8],
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    *,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    corner_cutting: bool,
-    cell_size: float,
+    grid: _Grid, start: _Point, goal: _Point, options: PlanOptions, cell_size: float | None = None
 ) -> PlanResult: ...
-def navigation_defaults() -> dict[str, dict[str, float]]: ...
-def simulate(
-    grid: npt.NDArray[np.uint8],
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    variant: str,
-    *,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    corner_cutting: bool,
-    literal: bool,
-    cell_size: float,
-    robot: dict[str, float],
-    noise: dict[str, float],
-    controller: dict[str, float],
-    contact: str,
-    seeds: list[int],
-    max_time: float,
-    route: list[tuple[int, int]] | None,
-    heading: float | None,
-    slips: list[tuple[float, float, float, float]],
-) -> list[dict[str, object]]: ...
-def solid_boxes(grid: npt.NDArray[np.uint8]) -> npt.NDArray[np.int32]: ...
+def plan_many(
+    grid: _Grid,
+    pairs: list[tuple[_Point, _Point]],
+    variants: list[str],
+    options: PlanOptions,
+    cell_size: float | None = None,
+) -> list[dict[str, Any]]: ...
+def preprocess(grid: _Grid, options: PlanOptions) -> npt.NDArray[np.uint8]: ...
+def goal_distance(grid: _Grid, goal: _Point, options: PlanOptions) -> npt.NDArray[np.float64]: ...
+def border_walls(grid: _Grid) -> npt.NDArray[np.uint8]: ...
+def variant_table() -> list[dict[str, Any]]: ...
+def canonical_variant(name: str) -> str: ...
 
-class Navigator:
-    def __init__(
-        self,
-        grid: npt.NDArray[np.uint8],
-        start: tuple[int, int],
-        goal: tuple[int, int],
-        variant: str,
+@final
+class Robot:
+    def __new__(
+        cls,
         *,
-        inflate: int,
-        kl: float | None,
-        kd: float | None,
-        corner_cutting: bool,
-        literal: bool,
+        wheel_radius: float = ...,
+        axle: float = ...,
+        encoder_steps: int = ...,
+        max_wheel_speed: float = ...,
+        diameter: float = ...,
+    ) -> Robot: ...
+    @property
+    def wheel_radius(self) -> float: ...
+    @property
+    def axle(self) -> float: ...
+    @property
+    def encoder_steps(self) -> int: ...
+    @property
+    def max_wheel_speed(self) -> float: ...
+    @property
+    def diameter(self) -> float: ...
+    @property
+    def max_speed(self) -> float: ...
+    def replace(self, **changes: Any) -> Robot: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class Noise:
+    def __new__(
+        cls,
+        *,
+        slip: float = ...,
+        wheel_radius: float = ...,
+        axle: float = ...,
+        camera_position: float = ...,
+        camera_heading_deg: float = ...,
+    ) -> Noise: ...
+    @staticmethod
+    def preset(name: str) -> Noise: ...
+    @property
+    def slip(self) -> float: ...
+    @property
+    def wheel_radius(self) -> float: ...
+    @property
+    def axle(self) -> float: ...
+    @property
+    def camera_position(self) -> float: ...
+    @property
+    def camera_heading_deg(self) -> float: ...
+    def replace(self, **changes: Any) -> Noise: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class Controller:
+    def __new__(
+        cls,
+        *,
+        replan_every: int = ...,
+        drive_speed: float = ...,
+        turn_speed: float = ...,
+        control_period: float = ...,
+        turn_threshold_deg: float = ...,
+        turn_tolerance_deg: float = ...,
+        position_tolerance: float = ...,
+        lateral_tolerance: float = ...,
+        steer_time: float = ...,
+        steer_distance: float = ...,
+    ) -> Controller: ...
+    @property
+    def replan_every(self) -> int: ...
+    @property
+    def drive_speed(self) -> float: ...
+    @property
+    def turn_speed(self) -> float: ...
+    @property
+    def control_period(self) -> float: ...
+    @property
+    def turn_threshold_deg(self) -> float: ...
+    @property
+    def turn_tolerance_deg(self) -> float: ...
+    @property
+    def position_tolerance(self) -> float: ...
+    @property
+    def lateral_tolerance(self) -> float: ...
+    @property
+    def steer_time(self) -> float: ...
+    @property
+    def steer_distance(self) -> float: ...
+    def replace(self, **changes: Any) -> Controller: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class SimulationOptions:
+    def __new__(
+        cls,
+        *,
+        plan: PlanOptions | None = None,
+        robot: Robot | None = None,
+        noise: Noise | None = None,
+        controller: Controller | None = None,
+        contact: str = "slide",
+        max_time: float = 1800.0,
+        route: list[_Point] | None = None,
+        heading_deg: float | None = None,
+        slips: list[tuple[float, float, float, float]] = ...,
+    ) -> SimulationOptions: ...
+    @property
+    def plan(self) -> PlanOptions: ...
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def noise(self) -> Noise: ...
+    @property
+    def controller(self) -> Controller: ...
+    @property
+    def contact(self) -> str: ...
+    @property
+    def max_time(self) -> float: ...
+
+@final
+class Summary:
+    @property
+    def travel_time(self) -> float: ...
+    @property
+    def turning_time(self) -> float: ...
+    @property
+    def driving_time(self) -> float: ...
+    @property
+    def rotations(self) -> int: ...
+    @property
+    def turning_deg(self) -> float: ...
+    @property
+    def distance(self) -> float: ...
+    @property
+    def moves(self) -> int: ...
+    @property
+    def plans(self) -> int: ...
+    @property
+    def deviation_mean(self) -> float: ...
+    @property
+    def deviation_max(self) -> float: ...
+    @property
+    def final_error(self) -> float: ...
+    @property
+    def drift_final(self) -> float: ...
+    @property
+    def drift_max(self) -> float: ...
+    @property
+    def heading_drift_final(self) -> float: ...
+    @property
+    def heading_drift_max(self) -> float: ...
+    @property
+    def contacts(self) -> int: ...
+    @property
+    def first_contact(self) -> float | None: ...
+    @property
+    def contact_time(self) -> float: ...
+    @property
+    def planned_length(self) -> float: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class RoutePlan:
+    @property
+    def time(self) -> float: ...
+    @property
+    def moves(self) -> int: ...
+    @property
+    def cell(self) -> _Point: ...
+    @property
+    def route(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def shading_dropped(self) -> bool: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class Fix:
+    @property
+    def time(self) -> float: ...
+    @property
+    def pose(self) -> tuple[float, float, float]: ...
+    @property
+    def measured(self) -> tuple[float, float, float]: ...
+    @property
+    def cell(self) -> _Point: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class Contact:
+    @property
+    def time(self) -> float: ...
+    @property
+    def position(self) -> tuple[float, float]: ...
+    @property
+    def cell(self) -> _Point: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class Run:
+    @property
+    def outcome(self) -> str: ...
+    @property
+    def reached(self) -> bool: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def variant(self) -> str: ...
+    @property
+    def start(self) -> _Point: ...
+    @property
+    def goal(self) -> _Point: ...
+    @property
+    def cell_size(self) -> float: ...
+    @property
+    def summary(self) -> Summary: ...
+    @property
+    def planned(self) -> Metrics | None: ...
+    @property
+    def times(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def poses(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def odometry(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def wheel_speeds(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def phases(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def touching(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def plans(self) -> tuple[RoutePlan, ...]: ...
+    @property
+    def fixes(self) -> tuple[Fix, ...]: ...
+    @property
+    def contacts(self) -> tuple[Contact, ...]: ...
+    @property
+    def wheels(self) -> dict[str, float]: ...
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def noise(self) -> Noise: ...
+    @property
+    def controller(self) -> Controller: ...
+    @property
+    def route(self) -> npt.NDArray[np.int32] | None: ...
+    def to_dict(self, *, trajectory: bool = False) -> dict[str, Any]: ...
+
+def simulate(
+    grid: _Grid,
+    start: _Point,
+    goal: _Point,
+    options: SimulationOptions,
+    *,
+    cell_size: float,
+    seeds: list[int],
+) -> list[Run]: ...
+def solid_boxes(grid: _Grid) -> npt.NDArray[np.int32]: ...
+def noise_models() -> list[str]: ...
+
+@final
+class Navigator:
+    def __new__(
+        cls,
+        grid: _Grid,
+        start: _Point,
+        goal: _Point,
+        options: SimulationOptions,
+        *,
         cell_size: float,
-        robot: dict[str, float],
-        controller: dict[str, float],
-        route: list[tuple[int, int]] | None,
-        heading: float | None,
-    ) -> None: ...
+    ) -> Navigator: ...
     def encoders(self, left: float, right: float) -> None: ...
     def next_action(self) -> str: ...
     def fix(self, x: float, y: float, theta: float, time: float) -> None: ...

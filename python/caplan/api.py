@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from caplan import _core
-from caplan.errors import InvalidMapError
+from caplan.errors import InvalidMapError, ParameterError
 
 PlanOptions = _core.PlanOptions
 PlanResult = _core.PlanResult
@@ -318,6 +318,51 @@ def preprocess(grid: Any, *, options: PlanOptions | None = None, **fields: Any) 
     [[4, 4, 4], [4, 2, 4], [4, 4, 4]]
     """
     return _core.preprocess(as_grid(grid), plan_options(options, **fields))
+
+
+#: The stages :func:`phase_lattice` shows.
+PHASES: tuple[str, ...] = ("map", "enlarged", "shaded")
+
+
+def phase_lattice(
+    grid: Any,
+    phase: str,
+    *,
+    start: Sequence[int] | None = None,
+    goal: Sequence[int] | None = None,
+    options: PlanOptions | None = None,
+    **fields: Any,
+) -> np.ndarray:
+    """The lattice of ``grid`` at a stage of preprocessing, uint8 ``[y, x]`` codes of
+    docs/model.md §1: ``"map"`` as loaded, ``"enlarged"`` after phase 1 (of PATHP+D, or
+    PATHP's for that variant), ``"shaded"`` after phase 2 of the options' variant. With
+    both endpoints it is the lattice the planner really uses (they are never enlarged or
+    shaded, and shading that encloses one is dropped); endpoints inside the map are
+    marked (5 start, 6 goal).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> grid = np.zeros((3, 4), np.uint8)
+    >>> phase_lattice(grid, "enlarged", start=(1, 1), goal=(2, 1), inflate=1).tolist()
+    [[3, 3, 3, 3], [3, 5, 6, 3], [3, 3, 3, 3]]
+    """
+    if phase not in PHASES:
+        raise ParameterError(f"phase must be one of {', '.join(PHASES)}, not {phase!r}")
+    cells = as_grid(grid)
+    chosen = plan_options(options, **fields)
+    if phase == "enlarged" and chosen.variant != "PATHP":
+        chosen = chosen.replace(variant="PATHP+D")
+    if phase != "map" and start is not None and goal is not None:
+        return plan(cells, start, goal, options=chosen).lattice.copy()
+    lattice = cells.copy() if phase == "map" else _core.preprocess(cells, chosen)
+    height, width = lattice.shape
+    for point, code in ((start, 5), (goal, 6)):
+        if point is not None:
+            x, y = as_point("endpoint", point)
+            if 0 <= x < width and 0 <= y < height:
+                lattice[y, x] = code
+    return lattice
 
 
 def border_walls(grid: Any) -> np.ndarray:

@@ -1,6 +1,6 @@
 """The cell codes of maps and lattices.
 
-A map grid holds the first three (SPEC §1); the planner's lattice adds the states its
+A map grid holds the first three (docs/model.md §1); the planner's lattice adds the states its
 phases make. Grids are ``uint8`` arrays indexed ``[y, x]``.
 """
 

@@ -2,7 +2,7 @@
 read and edit: the quick demo, the shading cluster, and E1, E2, E3 designed after the
 paper's description (its own maps are not available).
 
-Each function returns a uint8 ``[y, x]`` lattice with SPEC §1 codes: 0 free, 1 wall,
+Each function returns a uint8 ``[y, x]`` lattice with docs/model.md §1 codes: 0 free, 1 wall,
 2 obstacle, 5 start, 6 goal. Boxes are ``(x0, y0, x1, y1)``, inclusive.
 ``maps/draw_maps.py`` writes them as the palette PNGs under ``maps/``.
 """
@@ -13,6 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+
+from caplan.errors import ParameterError
 
 FREE, WALL, OBSTACLE, START, GOAL = 0, 1, 2, 5, 6
 
@@ -169,7 +171,7 @@ def environment(name: str) -> Environment:
     ((45, 70), 0.07, (4, 4))
     """
     if name not in DRAWINGS:
-        raise ValueError(f"unknown environment {name!r}; known: {', '.join(DRAWINGS)}")
+        raise ParameterError(f"unknown environment {name!r}; known: {', '.join(DRAWINGS)}")
     cells = DRAWINGS[name]()
     (sy,), (sx,) = np.nonzero(cells == START)
     (gy,), (gx,) = np.nonzero(cells == GOAL)

@@ -32,6 +32,8 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import IO
 
+from caplan.errors import ParameterError
+
 PathLike = str | os.PathLike[str]
 
 #: The end of the message that refuses an existing output.
@@ -77,7 +79,7 @@ def check_new(paths: Iterable[PathLike | None], overwrite: bool = False) -> list
     FileExistsError: ...old.png already exists; pass --overwrite to replace it
     >>> check_new([folder / "a.png", folder / "." / "a.png"])  # doctest: +ELLIPSIS
     Traceback (most recent call last):
-    ValueError: ...a.png is given for two outputs
+    caplan.ParameterError: ...a.png is given for two outputs
     >>> shutil.rmtree(folder)
     """
     seen: set[Path] = set()
@@ -89,7 +91,7 @@ def check_new(paths: Iterable[PathLike | None], overwrite: bool = False) -> list
         # The folder is resolved, the name is not: a link is replaced, not followed.
         identity = Path(os.path.normcase(os.path.realpath(path.parent))) / path.name
         if identity in seen:
-            raise ValueError(f"{path} is given for two outputs")
+            raise ParameterError(f"{path} is given for two outputs")
         seen.add(identity)
         _check_replaceable(path, overwrite)
         checked.append(path)
@@ -274,7 +276,7 @@ def staged_folder(
         written = _files_below(staging)
         undeclared = sorted(set(written) - set(relative))
         if undeclared:
-            raise ValueError(f"{undeclared[0]} was written but not named as an output")
+            raise ParameterError(f"{undeclared[0]} was written but not named as an output")
         _remove_empty_folders(staging)
         with _interrupts_held():
             if new and not os.path.lexists(folder):
@@ -325,9 +327,9 @@ def _relative_names(names: Iterable[PathLike]) -> list[Path]:
     for given in names:
         name = Path(given)
         if name.is_absolute() or name.anchor or not name.parts or ".." in name.parts:
-            raise ValueError(f"output name {str(given)!r} must be a path inside the folder")
+            raise ParameterError(f"output name {str(given)!r} must be a path inside the folder")
         if name in relative:
-            raise ValueError(f"output name {str(given)!r} is given twice")
+            raise ParameterError(f"output name {str(given)!r} is given twice")
         relative.append(name)
     return relative
 

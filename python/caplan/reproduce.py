@@ -2,7 +2,7 @@
 report that sets caplan's numbers beside the paper's.
 
 Every number in the report comes from the run; the paper's are quoted as the paper's
-(SPEC §10). This module computes and writes files; the command line prints.
+(docs/model.md §10). This module computes and writes files; the command line prints.
 """
 
 from __future__ import annotations
@@ -121,7 +121,7 @@ def exact_against_literal(env: Environment, comparison: Comparison) -> dict[str,
     overestimated = valued = 0
     for run in comparison.runs:
         exact = run.results["PATHP+D"]
-        literal = caplan.plan(env.grid, run.start, run.goal, "PATHP+D", literal=True)
+        literal = caplan.plan(env.grid, run.start, run.goal, "PATHP+D", diffusion="literal")
         exact_field = caplan.plan(env.grid, run.start, run.goal, "PATHP+D").goal_distance
         has = np.isfinite(literal.goal_distance)
         valued += int(has.sum())

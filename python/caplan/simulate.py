@@ -128,9 +128,7 @@ def simulation_options(
     the controller, the contact mode, the time limit, a route to drive instead of
     planning, the initial heading and the injected slips."""
     if contact not in CONTACT_MODES:
-        raise ParameterError(
-            f"contact must be one of {', '.join(CONTACT_MODES)}, not {contact!r}"
-        )
+        raise ParameterError(f"contact must be one of {', '.join(CONTACT_MODES)}, not {contact!r}")
     return _core.SimulationOptions(
         plan=plan_options(options, **fields),
         robot=Robot() if robot is None else robot,

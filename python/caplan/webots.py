@@ -28,16 +28,16 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from caplan import _core
-from caplan.api import as_grid, as_point, plan
+from caplan import _core, output
+from caplan.api import PlanOptions, as_grid, as_point, plan, plan_options
+from caplan.errors import ParameterError
 from caplan.simulate import DEFAULT_CELL_SIZE, Controller, Robot
 
 #: Webots release whose world format and PROTO files the world uses.
@@ -210,20 +210,15 @@ def controller_config(
     grid: Any,
     start: tuple[int, int],
     goal: tuple[int, int],
-    variant: str,
+    options: PlanOptions,
     *,
     cell_size: float,
-    robot: Robot,
-    controller: Controller,
-    inflate: int = 1,
-    kl: float | None = None,
-    kd: float | None = None,
-    corner_cutting: bool = True,
-    literal: bool = False,
+    robot: Any,
+    controller: Any,
     source: str = "",
 ) -> dict[str, Any]:
     """The controller's JSON configuration: the map (rows of digits), the endpoints, the
-    variant and the planner's options, the robot, the controller and the arena's size."""
+    planner's options, the robot, the controller and the arena's size."""
     cells = as_grid(grid)
     height, width = cells.shape
     digits = (cells + ord("0")).astype(np.uint8)
@@ -233,15 +228,11 @@ def controller_config(
         "grid": [row.tobytes().decode("ascii") for row in digits],
         "start": list(start),
         "goal": list(goal),
-        "variant": _core.canonical_variant(variant),
+        "variant": options.variant,
         "cell_size": cell_size,
-        "inflate": inflate,
-        "kl": kl,
-        "kd": kd,
-        "corner_cutting": corner_cutting,
-        "literal": literal,
-        "robot": asdict(robot),
-        "controller": asdict(controller),
+        "options": options.to_dict(),
+        "robot": robot.to_dict(),
+        "controller": controller.to_dict(),
         "arena": [width * cell_size, height * cell_size],
     }
 
@@ -275,18 +266,14 @@ def export_webots(
     goal: tuple[int, int],
     directory: str | Path,
     *,
-    variant: str = "PATHP+D+S",
+    options: PlanOptions | None = None,
     cell_size: float | None = None,
-    robot: Robot | None = None,
-    controller: Controller | None = None,
-    inflate: int = 1,
-    kl: float | None = None,
-    kd: float | None = None,
-    corner_cutting: bool = True,
-    literal: bool = False,
+    robot: Any = None,
+    controller: Any = None,
     name: str = "caplan",
     source: str = "",
     overwrite: bool = False,
+    **fields: Any,
 ) -> WebotsExport:
     """Write a Webots world and the e-puck's controller for a map into ``directory``.
 
@@ -298,7 +285,7 @@ def export_webots(
         ``(x, y)`` cells.
     directory
         The project directory to write into (created if needed).
-    variant, cell_size, robot, controller, inflate, kl, kd, corner_cutting, literal
+    options, **fields, cell_size, robot, controller
         As for :func:`caplan.simulate.simulate`; the controller's control period must be
         a whole multiple of the world's 16 ms basic time step.
     name
@@ -306,7 +293,9 @@ def export_webots(
     source
         Where the map came from, for the README and the world's info.
     overwrite
-        Replace files that exist.
+        Replace files that exist. The four files are written in a staging folder and
+        moved into place only when all were written; without ``overwrite``, any of them
+        existing refuses the whole export before anything is written.
 
     Returns
     -------
@@ -317,7 +306,7 @@ def export_webots(
     ------
     FileExistsError
         If a file to write exists and ``overwrite`` is false (nothing is written then).
-    EndpointError, InvalidMapError, ValueError
+    EndpointError, InvalidMapError, ParameterError
         As for :func:`caplan.plan`, and for a control period that is not a multiple of
         the basic time step.
     """
@@ -328,53 +317,34 @@ def export_webots(
     controller = Controller() if controller is None else controller
     step_ms = controller.control_period * 1000
     if abs(step_ms - round(step_ms)) > 1e-6 or round(step_ms) % BASIC_TIME_STEP_MS:
-        raise ValueError(
+        raise ParameterError(
             f"the control period must be a multiple of {BASIC_TIME_STEP_MS} ms for Webots, "
             f"not {step_ms:g} ms"
         )
     if not name or any(character in name for character in '/\\:"'):
-        raise ValueError(f"name must be a plain file name, not {name!r}")
-    result = plan(
-        cells,
-        start_point,
-        goal_point,
-        variant,
-        inflate=inflate,
-        kl=kl,
-        kd=kd,
-        corner_cutting=corner_cutting,
-        literal=literal,
-        cell_size=size,
-    )
+        raise ParameterError(f"name must be a plain file name, not {name!r}")
+    chosen = plan_options(options, **fields)
+    result = plan(cells, start_point, goal_point, options=chosen, cell_size=size)
     heading = 0.0
     if result.route is not None and len(result.route) > 1:
         (x0, y0), (x1, y1) = result.route[:2].tolist()
         heading = math.atan2(y1 - y0, x1 - x0)
     root = Path(directory)
-    folder = root / "controllers" / CONTROLLER_NAME
-    paths = WebotsExport(
-        world=root / "worlds" / f"{name}.wbt",
-        controller=folder / f"{CONTROLLER_NAME}.py",
-        config=folder / f"{CONTROLLER_NAME}.json",
-        readme=root / "README.md",
-    )
-    written = [paths.world, paths.controller, paths.config, paths.readme]
-    existing = [path for path in written if path.exists()]
-    if existing and not overwrite:
-        raise FileExistsError(f"{existing[0]} exists; pass overwrite=True to replace it")
+    folder = Path("controllers") / CONTROLLER_NAME
+    names = {
+        "world": Path("worlds") / f"{name}.wbt",
+        "controller": folder / f"{CONTROLLER_NAME}.py",
+        "config": folder / f"{CONTROLLER_NAME}.json",
+        "readme": Path("README.md"),
+    }
     config = controller_config(
         cells,
         start_point,
         goal_point,
-        variant,
+        chosen,
         cell_size=size,
         robot=robot,
         controller=controller,
-        inflate=inflate,
-        kl=kl,
-        kd=kd,
-        corner_cutting=corner_cutting,
-        literal=literal,
         source=source,
     )
     info = (
@@ -382,28 +352,26 @@ def export_webots(
         f"{config['variant']} from {start_point} to {goal_point}, "
         f"replanning every {controller.replan_every} moves",
     )
-    paths.world.parent.mkdir(parents=True, exist_ok=True)
-    folder.mkdir(parents=True, exist_ok=True)
-    paths.world.write_text(
-        world_text(cells, start_point, heading, cell_size=size, title=name, info=info)
+    readme = _README.format(
+        world=names["world"].name,
+        source=source or "given",
+        width=cells.shape[1],
+        height=cells.shape[0],
+        cell=f"{size:g}",
+        start=start_point,
+        goal=goal_point,
+        name=CONTROLLER_NAME,
+        variant=config["variant"],
+        every=controller.replan_every,
+        release=WEBOTS_RELEASE,
     )
     template = resources.files("caplan").joinpath("webots_controller.py")
-    with resources.as_file(template) as source_file:
-        shutil.copyfile(source_file, paths.controller)
-    paths.config.write_text(json.dumps(config, indent=1))
-    paths.readme.write_text(
-        _README.format(
-            world=paths.world.name,
-            source=source or "given",
-            width=cells.shape[1],
-            height=cells.shape[0],
-            cell=f"{size:g}",
-            start=start_point,
-            goal=goal_point,
-            name=CONTROLLER_NAME,
-            variant=config["variant"],
-            every=controller.replan_every,
-            release=WEBOTS_RELEASE,
-        )
-    )
-    return paths
+    with output.staged_folder(root, names.values(), overwrite=overwrite) as staging:
+        for relative in names.values():
+            (staging / relative).parent.mkdir(parents=True, exist_ok=True)
+        world = world_text(cells, start_point, heading, cell_size=size, title=name, info=info)
+        (staging / names["world"]).write_text(world, encoding="utf-8")
+        (staging / names["controller"]).write_bytes(template.read_bytes())
+        (staging / names["config"]).write_text(json.dumps(config, indent=1), encoding="utf-8")
+        (staging / names["readme"]).write_text(readme, encoding="utf-8")
+    return WebotsExport(**{key: root / relative for key, relative in names.items()})

@@ -36,6 +36,7 @@ def main(config_path: str | Path | None = None) -> dict[str, Any]:
     import numpy as np
     from controller import Supervisor  # Webots' controller module
 
+    from caplan.api import PlanOptions
     from caplan.simulate import Controller, Robot, navigator
     from caplan.webots import map_pose
 
@@ -68,15 +69,10 @@ def main(config_path: str | Path | None = None) -> dict[str, Any]:
         grid,
         tuple(config["start"]),
         tuple(config["goal"]),
-        config["variant"],
+        options=PlanOptions(**config["options"]),
         cell_size=config["cell_size"],
         robot=robot_config,
         controller=controller_config,
-        inflate=config["inflate"],
-        kl=config["kl"],
-        kd=config["kd"],
-        corner_cutting=config["corner_cutting"],
-        literal=config["literal"],
     )
     top = robot_config.max_wheel_speed
     # Sensors read from the first step on.

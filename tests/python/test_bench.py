@@ -16,7 +16,8 @@ import pytest
 from click.testing import CliRunner
 
 import caplan
-from caplan import bench, bench_cli
+from caplan import bench
+from caplan.cli import bench as bench_cli
 from caplan.bench import timing as bench_timing
 
 SIZE = 64
@@ -32,7 +33,7 @@ def test_room_maps_are_seeded_walled_and_connected() -> None:
     # Every free cell is reachable from the centre, also after one enlargement step.
     goal = bench.bench_map("rooms", grid).start
     for inflate in (0, 1):
-        free = caplan._core.preprocess(grid, "PATHP+D", inflate=inflate) == 0
+        free = caplan.preprocess(grid, variant="PATHP+D", inflate=inflate) == 0
         field = caplan.goal_distance(grid, goal=goal, inflate=inflate)
         assert np.isfinite(field[free]).all()
 

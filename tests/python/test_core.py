@@ -273,7 +273,8 @@ def test_numpy_integer_points() -> None:
 @pytest.mark.parametrize("literal", [False, True])
 def test_one_cell_map(variant: str, literal: bool) -> None:
     plan = caplan.plan(
-        np.zeros((1, 1), np.uint8), start=(0, 0), goal=(0, 0), variant=variant, literal=literal
+        np.zeros((1, 1), np.uint8), start=(0, 0), goal=(0, 0), variant=variant,
+        diffusion="literal" if literal else "exact",
     )
     assert plan.route is not None
     np.testing.assert_array_equal(plan.route, np.array([[0, 0]], np.int32))
@@ -312,7 +313,8 @@ def test_no_route_is_a_result(variant: str, literal: bool) -> None:
         ...WWW..
         """
     )
-    plan = caplan.plan(grid, start=(0, 0), goal=(4, 2), variant=variant, literal=literal)
+    diffusion = "literal" if literal else "exact"
+    plan = caplan.plan(grid, start=(0, 0), goal=(4, 2), variant=variant, diffusion=diffusion)
     assert plan.route is None
     assert plan.metrics is None
     assert plan.goal_distance[0, 0] == math.inf
@@ -332,7 +334,7 @@ def test_no_route_across_a_wall_line() -> None:
 
 
 def test_shading_dropped() -> None:
-    # ECR closes the gap next to the goal at (5, 1); PATHP+D still reaches it (SPEC §3).
+    # ECR closes the gap next to the goal at (5, 1); PATHP+D still reaches it (docs/model.md §3).
     grid = grid_from(
         """
         #....#.
@@ -535,8 +537,8 @@ def test_metrics(variant: str) -> None:
 
 
 def test_literal_route_costs_at_least_exact() -> None:
-    exact = caplan.plan(ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D", literal=False)
-    literal = caplan.plan(ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D", literal=True)
+    exact = caplan.plan(ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D")
+    literal = caplan.plan(ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D", diffusion="literal")
     assert literal.route is not None
     assert tuple(literal.route[0]) == ROOM_START
     assert tuple(literal.route[-1]) == ROOM_GOAL

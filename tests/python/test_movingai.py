@@ -128,18 +128,11 @@ BATCH = 64
 def check_batch(grid: np.ndarray, scenarios: Sequence[Scenario], first: int) -> list[str]:
     """Plan scenarios in parallel in the core (the diffusion stops once the start has
     its GD, which leaves the route unchanged) and describe what is wrong."""
-    plans = caplan._core.plan_many(
-        grid,
-        [(scenario.start, scenario.goal) for scenario in scenarios],
-        ["PATHP+D"],
-        inflate=0,
-        kl=None,
-        kd=math.sqrt(2),
-        corner_cutting=False,
-        literal=False,
-        cell_size=1.0,
-        stop_at_start=True,
+    options = caplan.PlanOptions(
+        "PATHP+D", inflate=0, kd=math.sqrt(2), corner_cutting=False, diffusion="stop-at-start"
     )
+    pairs = [(scenario.start, scenario.goal) for scenario in scenarios]
+    plans = caplan._core.plan_many(grid, pairs, ["PATHP+D"], options)
     problems = []
     for offset, (scenario, plan) in enumerate(zip(scenarios, plans, strict=True)):
         label = f"scenario #{first + offset + 1} (optimal {scenario.optimal_length})"

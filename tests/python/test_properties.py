@@ -14,11 +14,11 @@ from hypothesis import strategies as st
 
 import caplan
 
-TRAVERSABLE = (0, 5, 6)  # free, start, goal (SPEC §1)
+TRAVERSABLE = (0, 5, 6)  # free, start, goal (docs/model.md §1)
 SHADED = 7
 COSTS = [(1.0, 1.5), (1.0, 1.0), (1.0, math.sqrt(2))]
 COST_IDS = ["1-1.5", "1-1", "1-sqrt2"]
-#: Moore neighbourhood as (dx, dy), sorted: NW, W, SW, N, S, NE, E, SE (SPEC §5 tie order).
+#: Moore neighbourhood as (dx, dy), sorted: NW, W, SW, N, S, NE, E, SE (docs/model.md §5 tie order).
 MOVES = sorted((dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if (dx, dy) != (0, 0))
 HEADINGS = {(1, 0): 0, (1, -1): 1, (0, -1): 2, (-1, -1): 3, (-1, 0): 4, (-1, 1): 5, (0, 1): 6,
             (1, 1): 7}  # fmt: skip
@@ -47,7 +47,7 @@ def scenes(draw: st.DrawFn) -> Scene:
 
 
 #: A map where concave-region shading closes the goal's pocket, so the planner has to
-#: drop it (SPEC §3): always tried besides the generated maps.
+#: drop it (docs/model.md §3): always tried besides the generated maps.
 DROPPED_SHADING: Scene = (
     np.array(
         [
@@ -110,7 +110,7 @@ def reference_route(
     kd: float,
     corner_cutting: bool,
 ) -> list[tuple[int, int]]:
-    """SPEC §5 descent, exact mode: cheapest-path neighbours, lowest GD, nearest, order."""
+    """docs/model.md §5 descent, exact mode: cheapest-path neighbours, lowest GD, nearest, order."""
     route = [start]
     x, y = start
     while (x, y) != goal:
@@ -185,7 +185,7 @@ def plan_scene(
         kl=kl,
         kd=kd,
         corner_cutting=corner_cutting,
-        literal=literal,
+        diffusion="literal" if literal else "exact",
     )
 
 

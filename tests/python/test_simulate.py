@@ -6,7 +6,6 @@ equations, in numpy) within 1e-9 m and 1e-9 rad over a whole run on E3.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 from pathlib import Path
@@ -24,7 +23,6 @@ from caplan.simulate import (
     Noise,
     Robot,
     Slip,
-    core_defaults,
     navigator,
     simulate,
     spread,
@@ -37,9 +35,7 @@ EPUCK = Robot()
 
 @pytest.fixture(scope="module")
 def cli() -> object:
-    """The ``caplan`` group with the navigation commands on it."""
-    import caplan.navigation_cli  # noqa: F401  (adds them)
-
+    """The ``caplan`` group, the navigation commands on it."""
     return main
 
 
@@ -68,9 +64,9 @@ def test_an_ideal_robot_reaches_the_goal_centre_without_contact(variant: str) ->
     assert error < 0.001
     assert run.summary.final_error == pytest.approx(error)
     # It drove the planned route: every rotation of the plan, nothing more.
-    assert run.summary.rotations == run.planned["rotations"]
-    assert run.summary.moves == run.planned["moves"]
-    assert run.summary.distance == pytest.approx(run.planned["length"], rel=1e-3)
+    assert run.summary.rotations == run.planned.rotations
+    assert run.summary.moves == run.planned.moves
+    assert run.summary.distance == pytest.approx(run.planned.length, rel=1e-3)
     assert run.summary.deviation_max < 0.001
     assert run.summary.travel_time == pytest.approx(
         run.summary.turning_time + run.summary.driving_time
@@ -249,33 +245,44 @@ def test_runs_report_their_spread() -> None:
     json.dumps(summary)
 
 
-def test_the_defaults_are_the_cores() -> None:
-    defaults = core_defaults()
-    assert Robot().to_core() == pytest.approx(defaults["robot"])
-    assert Controller().to_core() == pytest.approx(defaults["controller"])
-    assert Noise().to_core() == pytest.approx(defaults["noise"]["medium"])
-    for name, values in defaults["noise"].items():
-        assert Noise.preset(name).to_core() == pytest.approx(values)
-    assert Noise.preset("none").to_core() == dict.fromkeys(Noise().to_core(), 0.0)
+def test_the_defaults_are_the_e_puck_and_the_medium_model() -> None:
+    assert Robot().to_dict() == {
+        "wheel_radius": 0.0205,
+        "axle": 0.052,
+        "encoder_steps": 1000,
+        "max_wheel_speed": 6.28,
+        "diameter": 0.071,
+    }
+    assert Robot().max_speed == pytest.approx(0.12874)
+    assert Noise() == Noise.preset("medium")
+    assert Noise.preset("high").to_dict() == pytest.approx(
+        {key: 2 * value for key, value in Noise().to_dict().items()}
+    )
+    assert Noise.preset("none").to_dict() == dict.fromkeys(Noise().to_dict(), 0.0)
+    controller = Controller()
+    assert (controller.replan_every, controller.turn_threshold_deg) == (5, 10.0)
+    assert controller.replace(replan_every=0).replan_every == 0
+    with pytest.raises(TypeError, match="speed"):
+        controller.replace(speed=1.0)
 
 
 @pytest.mark.parametrize(
     ("options", "error", "match"),
     [
-        ({"robot": Robot(axle=0.0)}, ValueError, "axle"),
-        ({"controller": Controller(drive_speed=7.0)}, ValueError, "top wheel speed"),
-        ({"contact": "bounce"}, ValueError, "contact"),
-        ({"noise": "wild"}, ValueError, "noise model"),
-        ({"noise": Noise(axle=0.5)}, ValueError, "axle error"),
-        ({"max_time": 0.0}, ValueError, "time limit"),
-        ({"route": np.array([(2, 2), (3, 3)])}, ValueError, "route"),
-        ({"route": [(2.5, 2)]}, TypeError, "route"),
-        ({"runs": 0}, ValueError, "runs"),
+        (lambda: {"robot": Robot(axle=0.0)}, caplan.ParameterError, "axle"),
+        (lambda: {"controller": Controller(drive_speed=7.0)}, ValueError, "top wheel speed"),
+        (lambda: {"contact": "bounce"}, ValueError, "contact"),
+        (lambda: {"noise": "wild"}, ValueError, "noise model"),
+        (lambda: {"noise": Noise(axle=0.5)}, caplan.ParameterError, "axle error"),
+        (lambda: {"max_time": 0.0}, ValueError, "time limit"),
+        (lambda: {"route": np.array([(2, 2), (3, 3)])}, ValueError, "route"),
+        (lambda: {"route": [(2.5, 2)]}, TypeError, "route"),
+        (lambda: {"runs": 0}, ValueError, "runs"),
     ],
 )
-def test_bad_options_are_refused(options: dict, error: type, match: str) -> None:
+def test_bad_options_are_refused(options: object, error: type, match: str) -> None:
     with pytest.raises(error, match=match):
-        simulate(room(), (2, 2), (13, 8), **options)
+        simulate(room(), (2, 2), (13, 8), **options())
 
 
 def test_endpoints_are_checked() -> None:
@@ -319,7 +326,7 @@ def test_cli_simulate_json(cli: object) -> None:
     assert result.exit_code == 0, result.output
     report = json.loads(result.output)
     assert report["map"]["cell_size"] == pytest.approx(0.07)
-    assert report["robot"] == dataclasses.asdict(Robot())
+    assert report["robot"] == Robot().to_dict()
     (only,) = report["runs"]
     assert only["reached"] and only["summary"]["contacts"] == 0
     assert only["plans"][0]["route"][0] == list(E3.start)

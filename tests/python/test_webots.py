@@ -188,8 +188,6 @@ def test_the_export_refuses_to_overwrite(tmp_path: Path, demo: caplan.MapData) -
 
 
 def test_cli_export_webots(tmp_path: Path) -> None:
-    import caplan.navigation_cli  # noqa: F401  (adds the command to the group)
-
     out = tmp_path / "project"
     arguments = ["export-webots", str(MAPS / "E3.png"), "--variant", "pathp", "-o", str(out)]
     result = CliRunner().invoke(main, arguments)

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from caplan import _core
+from caplan.api import preprocess
+from caplan.errors import ParameterError
 
 #: Room map sizes of a full run (cells per side).
 DEFAULT_SIZES = (100, 512, 1024, 2048, 4096)
@@ -46,7 +47,7 @@ def room_map(size: int, seed: int = 0) -> np.ndarray:
     ((100, 100), dtype('uint8'), 1, 1)
     """
     if size < MIN_SIZE:
-        raise ValueError(f"a room map needs at least {MIN_SIZE} cells a side, not {size}")
+        raise ParameterError(f"a room map needs at least {MIN_SIZE} cells a side, not {size}")
     rng = np.random.default_rng(seed)
     grid = np.zeros((size, size), np.uint8)
     grid[0, :] = grid[-1, :] = grid[:, 0] = grid[:, -1] = WALL
@@ -107,7 +108,7 @@ def _nearest(mask: np.ndarray, x: float, y: float) -> Point:
     """The ``(x, y)`` of the true cell of ``mask`` nearest to ``(x, y)``."""
     ys, xs = np.nonzero(mask)
     if len(xs) == 0:
-        raise ValueError("the map has no free cell")
+        raise ParameterError("the map has no free cell")
     best = int(np.argmin((xs - x) ** 2 + (ys - y) ** 2))
     return int(xs[best]), int(ys[best])
 
@@ -147,7 +148,7 @@ def bench_map(name: str, grid: np.ndarray, inflate: int = 1) -> BenchMap:
     (64, 1, True)
     """
     height, width = grid.shape
-    free = _core.preprocess(grid, "PATHP+D", inflate=inflate) == 0
+    free = preprocess(grid, variant="PATHP+D", inflate=inflate) == 0
     return BenchMap(
         name=name,
         grid=grid,

@@ -26,6 +26,7 @@ import numpy as np
 
 from caplan.bench.checks import Distances, path_cost
 from caplan.bench.maps import FREE, BenchMap, Point
+from caplan.errors import ParameterError
 
 #: What a solver can be asked: the goal-distance field, or one route.
 SOLVER_TASKS = ("field", "route")
@@ -64,7 +65,7 @@ class Solver:
 
     def __post_init__(self) -> None:
         if self.task not in SOLVER_TASKS:
-            raise ValueError(
+            raise ParameterError(
                 f"a solver's task is one of {', '.join(SOLVER_TASKS)}, not {self.task!r}"
             )
 
@@ -294,7 +295,7 @@ def _w9_dijkstra(query: Query) -> Prepared:
 
     bench, farthest = query.bench, query.farthest
     if farthest is None:
-        raise ValueError("a field query names its farthest cell")
+        raise ParameterError("a field query names its farthest cell")
     environment = _w9_grid(bench)
 
     def run() -> Any:

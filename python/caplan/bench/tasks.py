@@ -52,8 +52,9 @@ from caplan.bench.peers import (
 )
 from caplan.bench.report import TASKS, Report, Row
 from caplan.bench.timing import Repeats, format_ms, time_and_measure, time_calls
+from caplan.errors import ParameterError
 
-#: The paper's workload (SPEC §8): pairs on a 100 × 100 room map, every variant.
+#: The paper's workload (docs/model.md §8): pairs on a 100 × 100 room map, every variant.
 PAPER_SIZE = 100
 PAPER_PAIRS = 50
 
@@ -148,7 +149,9 @@ def _caplan_route(
     tool = f"caplan {variant}"
 
     def plan() -> Any:
-        return caplan.plan(grid, start, target, variant, inflate=bench.inflate, stop_at_start=True)
+        return caplan.plan(
+            grid, start, target, variant, inflate=bench.inflate, diffusion="stop-at-start"
+        )
 
     result, timing = time_and_measure(plan, runs, memory)
     if result.route is None:
@@ -239,7 +242,7 @@ def ecr_rows(
 
 
 def _paper_pairs(grid: np.ndarray, seed: int) -> list[tuple[Point, Point]]:
-    """The pairs ``caplan compare`` draws (SPEC §8) on ``grid``."""
+    """The pairs ``caplan compare`` draws (docs/model.md §8) on ``grid``."""
     from caplan.compare import compare
 
     return [(run.start, run.goal) for run in compare(grid, pairs=PAPER_PAIRS, seed=seed).runs]
@@ -253,20 +256,11 @@ def paper_rows(seed: int, runs: int | Repeats) -> list[Row]:
     name = f"rooms-{PAPER_SIZE}"
     pairs = _paper_pairs(grid, seed)
     variants = list(caplan.VARIANTS)
+    options = caplan.PlanOptions(diffusion="stop-at-start")
 
     def core() -> Any:
-        return _core.plan_many(
-            grid,
-            pairs,
-            variants,
-            inflate=1,
-            kl=None,
-            kd=None,
-            corner_cutting=True,
-            literal=False,
-            cell_size=1.0,
-            stop_at_start=True,  # as `caplan compare` plans: the summaries keep no field
-        )
+        # As `caplan compare` plans: the summaries keep no field.
+        return _core.plan_many(grid, pairs, variants, options)
 
     plans, timing = time_calls(core, runs)
     if not all(plan["found"] for plan in plans):
@@ -328,7 +322,7 @@ def run_bench(
     known = peer_packages(adapters)
     unknown = [name for name in peers if name not in known]
     if unknown:
-        raise ValueError(f"unknown peers {unknown}; the peers are {', '.join(known)}")
+        raise ParameterError(f"unknown peers {unknown}; the peers are {', '.join(known)}")
     installed, missing = installed_peers(peers, adapters)
     rows: list[Row] = []
     say = progress or (lambda _: None)

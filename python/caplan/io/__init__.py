@@ -2,9 +2,9 @@
 
 Palette and greyscale images (:mod:`caplan.io.images`), ROS map_server maps
 (:mod:`caplan.io.ros`), Moving AI grid benchmarks (:mod:`caplan.io.movingai`:
-``.map`` files become SPEC §1 grids and ``.scen`` files lists of :class:`Scenario`)
-and ASCII text maps (:mod:`caplan.io.ascii`). :func:`load_map` picks the reader by
-the file's suffix (:data:`caplan.io.loader.READERS`).
+``.map`` files become grids of docs/model.md §1 codes and ``.scen`` files lists of
+:class:`Scenario`) and ASCII text maps (:mod:`caplan.io.ascii`). :func:`load_map` picks
+the reader by the file's suffix (:data:`caplan.io.loader.READERS`).
 
 Grids are ``uint8`` arrays indexed ``[y, x]``; points are ``(x, y)`` tuples,
 x the column and y the row, origin at the top-left cell, exactly like the

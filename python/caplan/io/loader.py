@@ -11,7 +11,7 @@ from collections.abc import Callable
 from dataclasses import replace
 
 from caplan import _core
-from caplan.errors import InvalidMapError
+from caplan.errors import InvalidMapError, ParameterError
 from caplan.io.ascii import read_ascii
 from caplan.io.images import IMAGE_SUFFIXES, read_image
 from caplan.io.limits import DEFAULT_MAX_CELLS
@@ -98,7 +98,7 @@ def load_map(
     [2, 2, 2, 2, 2]
     """
     if walls not in WALL_CHOICES:
-        raise ValueError(f"walls must be 'auto', 'border' or 'none', not {walls!r}")
+        raise ParameterError(f"walls must be 'auto', 'border' or 'none', not {walls!r}")
     options = ReadOptions(unknown=unknown, tolerance=tolerance, max_cells=max_cells)
     source = os.fspath(path)
     if os.path.isdir(source):

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from caplan.errors import ParameterError
+
 #: The frame of a map that gives none: its bottom-left corner at (0, 0), no yaw.
 NO_ORIGIN = (0.0, 0.0, 0.0)
 
@@ -19,7 +21,7 @@ class MapData:
     Attributes
     ----------
     grid : numpy.ndarray
-        uint8 ``[y, x]`` with SPEC §1 codes 0 free, 1 wall, 2 obstacle.
+        uint8 ``[y, x]`` with docs/model.md §1 codes 0 free, 1 wall, 2 obstacle.
     start, goal : tuple of int or None
         ``(x, y)`` cells given by the map itself (palette pixels, ASCII ``S``/``G``).
     cell_size : float or None
@@ -89,9 +91,9 @@ class MapData:
             try:
                 number = float(value)
             except (TypeError, ValueError):
-                raise ValueError(f"{name} must be a number of metres, not {value!r}") from None
+                raise ParameterError(f"{name} must be a number of metres, not {value!r}") from None
             if not math.isfinite(number):
-                raise ValueError(f"{name} must be a finite number of metres, not {value!r}")
+                raise ParameterError(f"{name} must be a finite number of metres, not {value!r}")
             point.append(number)
         column = math.floor((point[0] - origin_x) / size)
         row = self.grid.shape[0] - 1 - math.floor((point[1] - origin_y) / size)
@@ -132,12 +134,14 @@ class MapData:
         size = self._size()
         points = np.asarray(cells)
         if points.ndim != 2 or points.shape[1] != 2:
-            raise ValueError(f"cells must be an (N, 2) array of (x, y), not shape {points.shape}")
+            raise ParameterError(
+                f"cells must be an (N, 2) array of (x, y), not shape {points.shape}"
+            )
         if points.dtype.kind not in "iuf":
-            raise ValueError(f"cells must hold numbers, not {points.dtype}")
+            raise ParameterError(f"cells must hold numbers, not {points.dtype}")
         points = points.astype(np.float64)
         if not np.isfinite(points).all():
-            raise ValueError("cells must be finite numbers")
+            raise ParameterError("cells must be finite numbers")
         metres = np.empty_like(points)
         metres[:, 0] = self.origin[0] + (points[:, 0] + 0.5) * size
         metres[:, 1] = self.origin[1] + (self.grid.shape[0] - 0.5 - points[:, 1]) * size
@@ -146,5 +150,5 @@ class MapData:
     def _size(self) -> float:
         if self.cell_size is None:
             where = f"{self.source}: " if self.source else ""
-            raise ValueError(f"{where}the map has no cell size")
+            raise ParameterError(f"{where}the map has no cell size")
         return self.cell_size

@@ -1,5 +1,5 @@
 """The Moving AI grid benchmarks (Sturtevant, "Benchmarks for Grid-Based Pathfinding",
-2012): ``.map`` files become SPEC §1 grids and ``.scen`` files lists of
+2012): ``.map`` files become grids of docs/model.md §1 codes and ``.scen`` files lists of
 :class:`Scenario`.
 
 Points are ``(x, y)`` tuples, x the column and y the row, origin at the top-left cell,
@@ -28,7 +28,7 @@ PathOrFile = str | os.PathLike[str] | IO[str] | IO[bytes]
 
 _INVALID = 255
 
-#: Moving AI terrain characters and the SPEC §1 code each one becomes.
+#: Moving AI terrain characters and the docs/model.md §1 code each one becomes.
 #: ``S`` (swamp) is passable at normal cost; ``T`` (trees) and ``W`` (water)
 #: block, as in the published optimal lengths.
 MOVINGAI_CODES = {
@@ -82,7 +82,7 @@ class Scenario:
 
 
 def read_movingai_map(path: PathOrFile, *, max_cells: int = DEFAULT_MAX_CELLS) -> np.ndarray:
-    """Read a Moving AI ``.map`` file into a SPEC §1 grid.
+    """Read a Moving AI ``.map`` file into a grid of docs/model.md §1 codes.
 
     Passable terrain (``.``, ``G``, ``S``) becomes 0 (free); blocked terrain
     (``@``, ``O``, ``T``, ``W``) becomes 2 (obstacle). LF and CRLF line

@@ -6,6 +6,7 @@ import math
 import numbers
 from dataclasses import dataclass
 
+from caplan.errors import ParameterError
 from caplan.io.limits import DEFAULT_MAX_CELLS
 
 #: Default largest RGB distance from a palette colour a pixel may have.
@@ -40,7 +41,7 @@ class ReadOptions:
     >>> ReadOptions(max_cells=0)
     Traceback (most recent call last):
     ...
-    ValueError: max_cells must be a positive integer, not 0
+    caplan.ParameterError: max_cells must be a positive integer, not 0
     """
 
     unknown: str = "blocked"
@@ -49,13 +50,13 @@ class ReadOptions:
 
     def __post_init__(self) -> None:
         if self.unknown not in UNKNOWN_CHOICES:
-            raise ValueError(f"unknown must be 'blocked' or 'free', not {self.unknown!r}")
+            raise ParameterError(f"unknown must be 'blocked' or 'free', not {self.unknown!r}")
         tolerance = self.tolerance
         if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real):
-            raise ValueError(f"tolerance must be a number, not {tolerance!r}")
+            raise ParameterError(f"tolerance must be a number, not {tolerance!r}")
         if not (math.isfinite(tolerance) and tolerance >= 0):
-            raise ValueError(f"tolerance must be a finite number >= 0, not {tolerance!r}")
+            raise ParameterError(f"tolerance must be a finite number >= 0, not {tolerance!r}")
         max_cells = self.max_cells
         integral = isinstance(max_cells, numbers.Integral) and not isinstance(max_cells, bool)
         if not integral or max_cells < 1:
-            raise ValueError(f"max_cells must be a positive integer, not {max_cells!r}")
+            raise ParameterError(f"max_cells must be a positive integer, not {max_cells!r}")

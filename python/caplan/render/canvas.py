@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont, features
 
+from caplan.errors import ParameterError
 from caplan.render.colours import NO_DISTANCE_COLOUR, RGB, heat
 
 #: The most pixels the map of one picture may have (width x height x scale²).
@@ -86,7 +87,7 @@ def cell_scale(width: int, height: int, *, target: int = 800, max_scale: int = 1
     }
     for name, value in values.items():
         if value < 1:
-            raise ValueError(f"{name} must be at least 1, not {value}")
+            raise ParameterError(f"{name} must be at least 1, not {value}")
     long_side = max(values["width"], values["height"])
     return max(1, min(values["max_scale"], values["target"] // long_side))
 
@@ -156,7 +157,7 @@ def layout(width: int, height: int, scale: int | None) -> Layout:
     (8, 400)
     >>> layout(4096, 4096, 100_000)
     Traceback (most recent call last):
-    ValueError: a 4096 x 4096 map at scale 100000 is 1.7e+17 pixels, over the limit of 100,000,000; use a smaller --scale
+    caplan.ParameterError: a 4096 x 4096 map at scale 100000 is 1.7e+17 pixels, over the limit of 100,000,000; use a smaller --scale
     """  # noqa: E501
     if scale is None:
         pixels = cell_scale(width, height, target=TARGET, max_scale=MAX_SCALE)
@@ -179,10 +180,10 @@ def layout(width: int, height: int, scale: int | None) -> Layout:
             f"scale must be an integer number of pixels per cell, not {scale!r}"
         ) from None
     if pixels < 1:
-        raise ValueError(f"scale must be at least 1 pixel per cell, not {pixels}")
+        raise ParameterError(f"scale must be at least 1 pixel per cell, not {pixels}")
     total = width * height * pixels * pixels
     if total > MAX_PICTURE_PIXELS:
-        raise ValueError(
+        raise ParameterError(
             f"a {width} x {height} map at scale {pixels} is {_count(total)} pixels, over the "
             f"limit of {MAX_PICTURE_PIXELS:,}; use a smaller --scale"
         )
@@ -202,13 +203,13 @@ def animation_layout(width: int, height: int, scale: int | None, frames: int) ->
     --------
     >>> animation_layout(1000, 1000, 4, 100)
     Traceback (most recent call last):
-    ValueError: 100 frames of a 1000 x 1000 map at scale 4 are 1,600,000,000 pixels, over the limit of 1,000,000,000; use a smaller --scale or fewer frames
+    caplan.ParameterError: 100 frames of a 1000 x 1000 map at scale 4 are 1,600,000,000 pixels, over the limit of 1,000,000,000; use a smaller --scale or fewer frames
     """  # noqa: E501
     shape = layout(width, height, scale)
     total = frames * shape.pixel_width * shape.pixel_height
     if total > MAX_ANIMATION_PIXELS:
         at = "" if scale is None else f" at scale {shape.scale}"
-        raise ValueError(
+        raise ParameterError(
             f"{frames} frames of a {width} x {height} map{at} are {_count(total)} pixels, over "
             f"the limit of {MAX_ANIMATION_PIXELS:,}; use a smaller --scale or fewer frames"
         )

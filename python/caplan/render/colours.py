@@ -13,7 +13,7 @@ import numpy as np
 
 RGB = tuple[int, int, int]
 
-#: Colour of each cell state (SPEC §1 codes).
+#: Colour of each cell state (docs/model.md §1 codes).
 STATE_COLOURS: Mapping[int, RGB] = MappingProxyType(
     {
         0: (255, 255, 255),  # free: white

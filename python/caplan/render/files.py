@@ -19,6 +19,7 @@ import numpy as np
 from PIL import Image
 
 from caplan import output
+from caplan.errors import ParameterError
 from caplan.render.colours import RGB
 
 # Colours of a GIF palette; the rest of the 256 entries are kept for twin entries.
@@ -80,7 +81,7 @@ def picture_format(path: str | os.PathLike[str]) -> str:
     suffix = target.suffix.lower()
     if suffix not in formats:
         named = f"{suffix!r}" if suffix else "a file without a suffix"
-        raise ValueError(
+        raise ParameterError(
             f"cannot write a picture as {named} ({target.name}); the suffixes pillow "
             f"writes are {', '.join(formats)}"
         )
@@ -119,7 +120,7 @@ def save_picture(
     'JPEG'
     >>> save_picture(Image.new("RGB", (4, 4)), folder / "map.xyz")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
-    ValueError: cannot write a picture as '.xyz' (map.xyz); the suffixes pillow writes are ...
+    caplan.ParameterError: cannot write a picture as '.xyz' (map.xyz); the suffixes ...
     >>> shutil.rmtree(folder)
     """
     target = Path(path)
@@ -176,17 +177,17 @@ def save_gif(
     """
     target = Path(path)
     if target.suffix.lower() != ".gif":
-        raise ValueError(f"an animation is written as a GIF: {target.name} must end in .gif")
+        raise ParameterError(f"an animation is written as a GIF: {target.name} must end in .gif")
     durations = [_milliseconds(duration_ms, "duration_ms")]
     if hold_last_ms is not None:
         durations.append(_milliseconds(hold_last_ms, "hold_last_ms"))
     output.check_new([target], overwrite)
     frames = [image.convert("RGB") for image in images]
     if not frames:
-        raise ValueError("save_gif needs at least one image")
+        raise ParameterError("save_gif needs at least one image")
     sizes = {frame.size for frame in frames}
     if len(sizes) != 1:
-        raise ValueError(f"all images must have the same size, got {sorted(sizes)}")
+        raise ParameterError(f"all images must have the same size, got {sorted(sizes)}")
     palette, indices = _shared_palette(frames)
     indices = _distinct_consecutive(indices, palette)
     palette_bytes = np.asarray(palette, dtype=np.uint8).tobytes()
@@ -212,7 +213,7 @@ def save_gif(
 def _milliseconds(value: float, name: str) -> int:
     duration = float(value)
     if not (duration > 0 and np.isfinite(duration)):
-        raise ValueError(f"{name} must be a positive number, not {value!r}")
+        raise ParameterError(f"{name} must be a positive number, not {value!r}")
     return round(duration)
 
 

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from PIL import Image
 
+from caplan.errors import ParameterError
 from caplan.render.canvas import animation_layout, with_titles
 from caplan.render.lattice import cell_codes, map_image
 
@@ -21,7 +22,7 @@ def render_frames(
     Parameters
     ----------
     frames
-        3-D integer array ``[frame, y, x]`` of codes 0..11: the cell states of SPEC §1,
+        3-D integer array ``[frame, y, x]`` of codes 0..11: the cell states of docs/model.md §1,
         and 8 (GD set by a lateral update, GDLS, in this step), 9 (set by a diagonal
         update, GDDS, in this step), 10 (GD set before this step), 11 (route cell).
         Colours in :data:`~caplan.render.FRAME_COLOURS`.
@@ -57,7 +58,7 @@ def render_frames(
     array = np.asarray(frames)
     if array.ndim == 3 and array.shape[0] == 0:
         if labels is not None and len(labels) != 0:
-            raise ValueError(f"got {len(labels)} labels for 0 frames")
+            raise ParameterError(f"got {len(labels)} labels for 0 frames")
         return []
     codes = cell_codes(array, "frames", ndim=3)
     count, height, width = codes.shape
@@ -67,7 +68,7 @@ def render_frames(
             raise TypeError("labels must be a sequence of strings, one per frame, not a string")
         texts = [str(label) for label in labels]
         if len(texts) != count:
-            raise ValueError(f"got {len(texts)} labels for {count} frames")
+            raise ParameterError(f"got {len(texts)} labels for {count} frames")
     geometry = animation_layout(width, height, scale, count)
     images = [map_image(codes[index], geometry) for index in range(count)]
     if texts is None:

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from PIL import Image, ImageDraw
 
+from caplan.errors import ParameterError
 from caplan.render.canvas import (
     OUTLINE,
     Layout,
@@ -42,7 +43,7 @@ def render_lattice(lattice: Any, *, scale: int | None = None) -> Image.Image:
     Parameters
     ----------
     lattice
-        2-D integer array ``[y, x]`` of codes 0..11: the cell states of SPEC §1 (colours
+        2-D integer array ``[y, x]`` of codes 0..11: the cell states of docs/model.md §1 (colours
         in :data:`~caplan.render.STATE_COLOURS`) or the frame codes 8..11
         (:data:`~caplan.render.FRAME_COLOURS`).
     scale
@@ -227,12 +228,14 @@ def render_distance(
     if field.dtype.kind not in "biuf":
         raise TypeError(f"goal_distance must hold numbers, not {field.dtype}")
     if field.ndim != 2 or field.size == 0:
-        raise ValueError(f"goal_distance must be a non-empty 2-D [y, x] array, not {field.shape}")
+        raise ParameterError(
+            f"goal_distance must be a non-empty 2-D [y, x] array, not {field.shape}"
+        )
     codes = None
     if lattice is not None:
         codes = cell_codes(lattice, "lattice", ndim=2)
         if codes.shape != field.shape:
-            raise ValueError(
+            raise ParameterError(
                 f"lattice shape {codes.shape} differs from goal_distance shape {field.shape}"
             )
     height, width = field.shape
@@ -274,9 +277,9 @@ def cell_codes(array: Any, name: str, *, ndim: int) -> np.ndarray:
         raise TypeError(f"{name} must hold integer cell codes 0..{MAX_CODE}, not {codes.dtype}")
     if codes.ndim != ndim:
         axes = "[y, x]" if ndim == 2 else "[frame, y, x]"
-        raise ValueError(f"{name} must be a {ndim}-D {axes} array, not {codes.ndim}-D")
+        raise ParameterError(f"{name} must be a {ndim}-D {axes} array, not {codes.ndim}-D")
     if codes.size == 0:
-        raise ValueError(f"{name} is empty (shape {codes.shape})")
+        raise ParameterError(f"{name} is empty (shape {codes.shape})")
     if codes.dtype.kind == "b":
         return codes.astype(np.uint8)
     bad = (codes < 0) | (codes > MAX_CODE)
@@ -284,7 +287,7 @@ def cell_codes(array: Any, name: str, *, ndim: int) -> np.ndarray:
         *frame, y, x = np.argwhere(bad)[0].tolist()
         where = f"frame {frame[0]}, cell ({x}, {y})" if frame else f"cell ({x}, {y})"
         value = codes[(*frame, y, x)]
-        raise ValueError(f"{name} {where} holds {value}; codes must be 0..{MAX_CODE}")
+        raise ParameterError(f"{name} {where} holds {value}; codes must be 0..{MAX_CODE}")
     return codes
 
 
@@ -295,7 +298,7 @@ def _route_points(name: Any, route: Any, width: int, height: int) -> np.ndarray:
     if points.dtype.kind not in "iu":
         raise TypeError(f"route {name!r} must hold integer (x, y) cells, not {points.dtype}")
     if points.ndim != 2 or points.shape[1] != 2:
-        raise ValueError(
+        raise ParameterError(
             f"route {name!r} must be an (N, 2) array of (x, y) cells, not shape {points.shape}"
         )
     points = points.astype(np.int64)
@@ -304,7 +307,7 @@ def _route_points(name: Any, route: Any, width: int, height: int) -> np.ndarray:
     )
     if outside.any():
         x, y = points[np.argmax(outside)].tolist()
-        raise ValueError(
+        raise ParameterError(
             f"route {name!r} has the cell ({x}, {y}) outside the {width}x{height} lattice"
         )
     return points

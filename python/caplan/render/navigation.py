@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from PIL import Image, ImageDraw
 
+from caplan.errors import ParameterError
 from caplan.render.canvas import animation_layout, same_size, with_legend
 from caplan.render.colours import RGB, STATE_COLOURS, TRAJECTORY_COLOURS, route_colours
 from caplan.render.lattice import cell_codes, render_overlay
@@ -27,7 +28,7 @@ from caplan.simulate import Simulation
 def _runs(simulations: Simulation | Sequence[Simulation]) -> list[Simulation]:
     runs = [simulations] if isinstance(simulations, Simulation) else list(simulations)
     if not runs:
-        raise ValueError("nothing to draw: no simulation given")
+        raise ParameterError("nothing to draw: no simulation given")
     if not all(isinstance(run, Simulation) for run in runs):
         raise TypeError("simulations must be Simulation objects")
     return runs
@@ -244,7 +245,7 @@ def render_animation(
     """
     runs = _runs(simulation)
     if len(runs) != 1:
-        raise ValueError("render_animation draws one run")
+        raise ParameterError("render_animation draws one run")
     run = runs[0]
     count = max(2, min(int(frames), len(run.times)))
     indices = np.unique(np.linspace(0, len(run.times) - 1, count).round().astype(int))

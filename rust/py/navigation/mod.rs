@@ -217,6 +217,9 @@ pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PySimulationOptions>()?;
     module.add_class::<run::PyRun>()?;
     module.add_class::<run::PySummary>()?;
+    module.add_class::<run::PyRoutePlan>()?;
+    module.add_class::<run::PyFix>()?;
+    module.add_class::<run::PyContact>()?;
     module.add_class::<navigator::PyNavigator>()?;
     module.add_function(wrap_pyfunction!(py_simulate, module)?)?;
     module.add_function(wrap_pyfunction!(py_solid_boxes, module)?)?;

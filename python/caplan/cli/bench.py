@@ -13,12 +13,13 @@ from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 import click
-from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
 from caplan.bench.timing import format_ms
+from caplan.cli.common import guard, say, stderr, stdout
 from caplan.io import DEFAULT_MAX_CELLS
 
 #: The largest room map (cells a side): the largest map the other commands load.
@@ -30,7 +31,7 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 TASK_TITLES = {
     "field": "1. goal-distance field (exact, K_L 1, K_D 1.5, every reachable cell)",
-    "route": "2. one route, opposite corners (caplan: PATHP+D, inflate 1, stop_at_start)",
+    "route": "2. one route, opposite corners (caplan: PATHP+D, inflate 1, stop-at-start)",
     "ecr": "3. PATHP+D+S pipeline (what ECR costs)",
     "paper": "4. the paper's workload (50 pairs x 3 variants, 100 x 100)",
 }
@@ -88,7 +89,6 @@ class _Seconds(click.FloatRange):
 
 
 def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) -> None:
-    stdout = Console(highlight=False)
     for task in tasks:
         rows = [row for row in report.rows if row.task == task]
         if not rows:
@@ -108,7 +108,7 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
             table.add_row(row.map, row.tool, median, spread, peak, mark)
         stdout.print(table)
         for note in dict.fromkeys(notes):
-            stdout.print(f"  [dim]{note}[/dim]")
+            stdout.print(f"  [dim]{escape(note)}[/dim]")
     ratios = data["ratios"]
     if ratios:
         table = Table(title="caplan against the fastest peer (x faster)")
@@ -173,6 +173,7 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
     help="Skip the peak memory measurement (one call less per planner).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of tables.")
+@guard
 def bench(
     sizes: list[int],
     peers: list[str],
@@ -192,10 +193,9 @@ def bench(
     ratio is the fastest peer's median over caplan's. Install the peers with
     `pip install caplan[bench]`.
     """
-    stderr = Console(stderr=True, highlight=False)
     missing = installed_peers(peers)[1]
     if missing:
-        stderr.print(f"not installed, skipped: {', '.join(missing)} (pip install caplan[bench])")
+        say(f"not installed, skipped: {', '.join(missing)} (pip install 'caplan[bench]')")
     report = run_bench(
         sizes,
         peers,
@@ -203,7 +203,7 @@ def bench(
         seed,
         tasks,
         memory=not no_memory,
-        progress=lambda what: stderr.print(f"[dim]{what}[/dim]"),
+        progress=lambda what: stderr.print(f"[dim]{escape(what)}[/dim]"),
     )
     data = report.as_dict()
     if as_json:

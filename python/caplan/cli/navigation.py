@@ -1,13 +1,10 @@
-"""The ``caplan simulate`` and ``caplan export-webots`` commands.
-
-They use the helpers of :mod:`caplan.cli` and add themselves to its ``caplan`` group
-when this module is imported (in whichever order the two modules are imported).
+"""The ``caplan simulate`` and ``caplan export-webots`` commands: the e-puck driving
+the planned route with replanning (docs/model.md §9), and the Webots project of a map.
 Data goes to stdout, diagnostics to stderr; exit code 2 for bad input.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -16,19 +13,22 @@ from typing import Any
 import click
 from rich.table import Table
 
-import caplan
-from caplan import _core, render
-from caplan.cli import (
+from caplan import render
+from caplan.api import phase_lattice
+from caplan.cli.common import (
     BadInput,
-    _check_outputs,
-    _endpoints,
-    _guard,
-    _load,
-    main,
+    check_outputs,
+    endpoint_options,
+    endpoints,
+    guard,
+    load,
     map_options,
+    map_summary,
+    plan_options,
     planner_options,
-    stderr,
+    say,
     stdout,
+    variant_option,
 )
 from caplan.io import MapData
 from caplan.simulate import (
@@ -70,15 +70,14 @@ def _robot(
         "diameter": diameter,
     }
     changes = {key: value for key, value in overrides.items() if value is not None}
-    return dataclasses.replace(ROBOTS[name], **changes)
+    return ROBOTS[name].replace(**changes)
 
 
 def _controller(replan: int, robot: Robot) -> Controller:
     """The default controller replanning every ``replan`` moves, its speeds capped at
     the robot's top wheel speed."""
     default = Controller()
-    return dataclasses.replace(
-        default,
+    return default.replace(
         replan_every=replan,
         drive_speed=min(default.drive_speed, robot.max_wheel_speed),
         turn_speed=min(default.turn_speed, robot.max_wheel_speed / 2),
@@ -145,7 +144,7 @@ def _summary_table(run: Simulation, title: str) -> Table:
     planned = run.planned
     rotations = f"{s.rotations}"
     if planned is not None:
-        rotations += f" (planned route: {planned['rotations']})"
+        rotations += f" (planned route: {planned.rotations})"
     table.add_row("rotations in place", rotations)
     table.add_row("turned in place", f"{s.turning_deg:.0f}°")
     table.add_row("distance driven", f"{s.distance:.3f} m (planned route {s.planned_length:.3f} m)")
@@ -219,14 +218,8 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
 
 @click.command(name="simulate")
 @click.argument("map_file", metavar="MAP")
-@click.option("--start", help="Start cell X,Y (default: the map's start).")
-@click.option("--goal", help="Goal cell X,Y (default: the map's goal).")
-@click.option(
-    "--variant",
-    default="PATHP+D+S",
-    show_default=True,
-    help=f"One of {', '.join(caplan.VARIANTS)} (or an alias: pathp, d, ds).",
-)
+@endpoint_options
+@variant_option()
 @planner_options
 @robot_options
 @click.option(
@@ -271,7 +264,7 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
 )
 @click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
 @map_options
-@_guard
+@guard
 def simulate(
     map_file: str,
     start: str | None,
@@ -312,26 +305,19 @@ def simulate(
     deviation from the route, final error, odometry drift and contacts. Exit code 0
     when every run reached the goal, 1 otherwise, 2 for bad input.
     """
-    _check_outputs([output, animate], overwrite)
-    variant_name = _core.canonical_variant(variant)
-    data = _load(map_file, walls, unknown, max_cells)
-    start_point, goal_point = _endpoints(data, start, goal)
+    check_outputs([output, animate], overwrite)
+    chosen = plan_options(variant, inflate, kl, kd, no_corner_cutting, literal)
+    data = load(map_file, walls, unknown, max_cells)
+    start_point, goal_point = endpoints(data, start, goal)
     size = _cell_size(data, cell)
     robot = _robot(robot_name, wheel_radius, axle, encoder_steps, max_wheel_speed, diameter)
     controller = _controller(replan, robot)
     model = Noise.preset(noise)
-    planning = {
-        "inflate": inflate,
-        "kl": kl,
-        "kd": kd,
-        "corner_cutting": not no_corner_cutting,
-        "literal": literal,
-    }
     simulations = run_simulation(
         data.grid,
         start_point,
         goal_point,
-        variant_name,
+        options=chosen,
         cell_size=size,
         robot=robot,
         noise=model,
@@ -340,39 +326,35 @@ def simulate(
         runs=runs,
         contact=contact,
         max_time=max_time,
-        **planning,
     )
     first = simulations[0]
     if output is not None or animate is not None:
-        lattice = caplan.plan(data.grid, start_point, goal_point, variant_name, **planning).lattice
+        lattice = phase_lattice(
+            data.grid, "shaded", start=start_point, goal=goal_point, options=chosen
+        )
         if output is not None:
             picture = render.render_trajectory(lattice, simulations)
-            render.save_png(picture, output, overwrite=overwrite)
+            render.save_picture(picture, output, overwrite=overwrite)
         if animate is not None:
             frames = render.render_animation(lattice, first)
             render.save_gif(frames, animate, duration_ms=100, overwrite=overwrite)
     summary = spread(simulations)
     if as_json:
         report = {
-            "map": {
-                "source": str(data.source),
-                "width": int(data.grid.shape[1]),
-                "height": int(data.grid.shape[0]),
-                "cell_size": size,
-            },
-            "variant": variant_name,
+            "map": map_summary(data, size),
+            "variant": chosen.variant,
             "start": list(start_point),
             "goal": list(goal_point),
-            "robot": dataclasses.asdict(robot),
-            "noise": {"model": noise.lower(), **dataclasses.asdict(model)},
-            "controller": dataclasses.asdict(controller),
+            "robot": robot.to_dict(),
+            "noise": {"model": noise.lower(), **model.to_dict()},
+            "controller": controller.to_dict(),
             "contact": contact,
             "runs": [run.to_dict() for run in simulations],
             "spread": summary,
         }
         click.echo(json.dumps(report))
     else:
-        where = f"{Path(map_file).name}  {variant_name}  {start_point} -> {goal_point}"
+        where = f"{Path(map_file).name}  {chosen.variant}  {start_point} -> {goal_point}"
         title = f"{where}  noise {noise.lower()}, replan every {replan}"
         if runs == 1:
             stdout.print(_summary_table(first, f"{title}, seed {seed}"))
@@ -381,20 +363,14 @@ def simulate(
             stdout.print(_spread_table(summary, f"spread over {runs} runs"))
     for path, what in ((output, "trajectory"), (animate, "animation")):
         if path is not None:
-            stderr.print(f"wrote {what} {path}")
+            say(f"wrote {what} {path}")
     sys.exit(0 if all(run.reached for run in simulations) else 1)
 
 
 @click.command(name="export-webots")
 @click.argument("map_file", metavar="MAP")
-@click.option("--start", help="Start cell X,Y (default: the map's start).")
-@click.option("--goal", help="Goal cell X,Y (default: the map's goal).")
-@click.option(
-    "--variant",
-    default="PATHP+D+S",
-    show_default=True,
-    help=f"One of {', '.join(caplan.VARIANTS)} (or an alias: pathp, d, ds).",
-)
+@endpoint_options
+@variant_option()
 @planner_options
 @robot_options
 @click.option(
@@ -406,7 +382,7 @@ def simulate(
 )
 @click.option("--overwrite", is_flag=True, help="Replace files that exist.")
 @map_options
-@_guard
+@guard
 def export_webots(
     map_file: str,
     start: str | None,
@@ -439,9 +415,9 @@ def export_webots(
     --replan moves. The files have been checked against a stand-in of Webots'
     controller module, not in Webots itself.
     """
-    variant_name = _core.canonical_variant(variant)
-    data = _load(map_file, walls, unknown, max_cells)
-    start_point, goal_point = _endpoints(data, start, goal)
+    chosen = plan_options(variant, inflate, kl, kd, no_corner_cutting, literal)
+    data = load(map_file, walls, unknown, max_cells)
+    start_point, goal_point = endpoints(data, start, goal)
     size = _cell_size(data, cell)
     robot = _robot(robot_name, wheel_radius, axle, encoder_steps, max_wheel_speed, diameter)
     controller = _controller(replan, robot)
@@ -451,15 +427,10 @@ def export_webots(
             start_point,
             goal_point,
             output,
-            variant=variant_name,
+            options=chosen,
             cell_size=size,
             robot=robot,
             controller=controller,
-            inflate=inflate,
-            kl=kl,
-            kd=kd,
-            corner_cutting=not no_corner_cutting,
-            literal=literal,
             name=Path(map_file).stem or "caplan",
             source=Path(map_file).name,
             overwrite=overwrite,
@@ -467,8 +438,4 @@ def export_webots(
     except FileExistsError as error:
         raise BadInput(f"{str(error).split(';')[0]}; pass --overwrite to replace it") from None
     for path in (paths.world, paths.controller, paths.config, paths.readme):
-        stderr.print(f"wrote {path}")
-
-
-for _command in (simulate, export_webots):
-    main.add_command(_command)
+        say(f"wrote {path}")

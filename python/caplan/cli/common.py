@@ -1,0 +1,207 @@
+"""What every command shares: the consoles, one-line errors, the options that read a
+map and those of the planner, and the helpers that turn them into library calls.
+
+Data goes to stdout; diagnostics and progress go to stderr. Exit codes: 0 success, 1
+no route (``plan``) or a run that missed, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
+
+import click
+from rich.console import Console
+from rich.markup import escape
+
+import caplan
+from caplan import output
+from caplan.errors import CaplanError
+from caplan.io import DEFAULT_MAX_CELLS, MapData, load_map
+
+stdout = Console(highlight=False)
+stderr = Console(stderr=True, highlight=False)
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+class BadInput(click.ClickException):
+    """Bad input: one line on stderr and exit code 2."""
+
+    exit_code = 2
+
+    def show(self, file: Any = None) -> None:
+        click.echo(f"caplan: error: {self.format_message()}", err=True)
+
+
+def one_line(error: BaseException) -> str:
+    """The first line of an error's message (its type when it has none)."""
+    text = str(error)
+    return text.splitlines()[0] if text else type(error).__name__
+
+
+def guard(command: F) -> F:
+    """Turn the errors that bad input can cause into one line and exit code 2. Anything
+    else is a bug and is left to the group, which reports it as one."""
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return command(*args, **kwargs)
+        except FileNotFoundError as error:
+            raise BadInput(f"no such file: {error.filename or error}") from None
+        except (CaplanError, OSError) as error:
+            raise BadInput(one_line(error)) from None
+
+    return wrapper  # type: ignore[return-value]
+
+
+def say(message: str) -> None:
+    """A diagnostic on stderr, the text shown as it is (no rich markup)."""
+    stderr.print(escape(message))
+
+
+def options(*decorators: Callable[[F], F]) -> Callable[[F], F]:
+    """The decorators applied in the order written."""
+
+    def apply(command: F) -> F:
+        for decorator in reversed(decorators):
+            command = decorator(command)
+        return command
+
+    return apply
+
+
+def parse_point(value: str | None, name: str) -> tuple[int, int] | None:
+    """``X,Y`` as a pair of ints, ``None`` for ``None``."""
+    if value is None:
+        return None
+    parts = value.replace(" ", "").split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return int(parts[0]), int(parts[1])
+    except ValueError:
+        raise BadInput(f"{name} must be X,Y with integer X and Y, not {value!r}") from None
+
+
+def check_outputs(paths: list[Path | None], overwrite: bool) -> None:
+    """Refuse, before any work, outputs that exist (without ``--overwrite``) and one
+    path given for two outputs."""
+    try:
+        output.check_new([path for path in paths if path is not None], overwrite=overwrite)
+    except FileExistsError as error:
+        raise BadInput(one_line(error)) from None
+
+
+map_options = options(
+    click.option(
+        "--walls",
+        type=click.Choice(["none", "border"]),
+        default="none",
+        show_default=True,
+        help="For formats without a wall class: 'border' makes the blocked regions "
+        "that touch the map's border walls (ECR then shades only internal "
+        "obstacles); 'none' keeps every blocked cell an obstacle.",
+    ),
+    click.option(
+        "--unknown",
+        type=click.Choice(["blocked", "free"]),
+        default="blocked",
+        show_default=True,
+        help="ROS maps: how unknown cells count.",
+    ),
+    click.option(
+        "--max-cells",
+        type=click.IntRange(min=1),
+        default=DEFAULT_MAX_CELLS,
+        show_default=True,
+        help="Refuse maps with more cells than this.",
+    ),
+)
+
+
+def load(path: str, walls: str, unknown: str, max_cells: int) -> MapData:
+    """The map of ``path`` with the options of :data:`map_options`."""
+    return load_map(path, walls=walls, unknown=unknown, max_cells=max_cells)
+
+
+planner_options = options(
+    click.option(
+        "--inflate",
+        type=click.IntRange(min=0),
+        default=1,
+        show_default=True,
+        help="Enlargement steps (phase 1, rules OE/WE, docs/model.md §2).",
+    ),
+    click.option("--kl", type=float, default=None, help="Lateral cost (default: variant's)."),
+    click.option("--kd", type=float, default=None, help="Diagonal cost (default: variant's)."),
+    click.option(
+        "--no-corner-cutting",
+        is_flag=True,
+        help="Forbid diagonal moves past a blocked orthogonal cell (Moving AI rule).",
+    ),
+    click.option(
+        "--literal",
+        is_flag=True,
+        help="The paper's literal ring-by-ring diffusion instead of the exact one "
+        "(docs/model.md §4).",
+    ),
+)
+
+
+def plan_options(
+    variant: str, inflate: int, kl: float | None, kd: float | None, no_corner_cutting: bool,
+    literal: bool,
+) -> caplan.PlanOptions:  # fmt: skip
+    """The :class:`caplan.PlanOptions` of the planner options."""
+    return caplan.PlanOptions(
+        variant,
+        inflate=inflate,
+        kl=kl,
+        kd=kd,
+        corner_cutting=not no_corner_cutting,
+        diffusion="literal" if literal else "exact",
+    )
+
+
+def variant_option(help_text: str = "") -> Callable[[F], F]:
+    """``--variant``, one of the variants or an alias."""
+    return click.option(
+        "--variant",
+        default="PATHP+D+S",
+        show_default=True,
+        help=help_text
+        or f"One of {', '.join(caplan.VARIANTS)} (or an alias: pathp, d, ds; docs/model.md §6).",
+    )
+
+
+endpoint_options = options(
+    click.option("--start", help="Start cell X,Y (default: the map's start)."),
+    click.option("--goal", help="Goal cell X,Y (default: the map's goal)."),
+)
+
+
+def endpoints(
+    data: MapData, start: str | None, goal: str | None
+) -> tuple[tuple[int, int], tuple[int, int]]:
+    """The start and goal given, else the map's own."""
+    start_point = parse_point(start, "--start") or data.start
+    goal_point = parse_point(goal, "--goal") or data.goal
+    if start_point is None:
+        raise BadInput(f"{data.source}: the map has no start; pass --start X,Y")
+    if goal_point is None:
+        raise BadInput(f"{data.source}: the map has no goal; pass --goal X,Y")
+    return start_point, goal_point
+
+
+def map_summary(data: MapData, cell_size: float | None = None) -> dict[str, Any]:
+    """The map's part of a JSON report."""
+    return {
+        "source": str(data.source),
+        "width": int(data.grid.shape[1]),
+        "height": int(data.grid.shape[0]),
+        "cell_size": data.cell_size if cell_size is None else cell_size,
+    }
