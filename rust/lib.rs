@@ -24,6 +24,7 @@
 pub mod astar;
 pub mod batch;
 pub mod bits;
+pub mod costs;
 pub mod diffusion;
 pub mod direction;
 pub mod error;
@@ -45,13 +46,14 @@ mod py;
 
 pub use batch::{plan_many, preprocess, PlanSummary};
 pub use bits::BitPlane;
+pub use costs::Costs;
 pub use diffusion::{diffuse_goal_distance, DistanceField};
 pub use direction::Direction;
 pub use error::{Endpoint, Error};
 pub use grid::Grid;
 pub use lattice::{Lattice, Point};
 pub use metrics::{measure, Metrics};
-pub use options::{Costs, Diffusion, DiffusionOptions, PlanOptions};
+pub use options::{Diffusion, DiffusionOptions, PlanOptions};
 pub use planner::{goal_distance, plan, Plan};
 pub use route::{extract_route, Route};
 pub use rules::{enlarge, shade_concave};

@@ -1,6 +1,6 @@
 //! The measures of a route (docs/model.md §7).
 
-use crate::options::Costs;
+use crate::costs::Costs;
 use crate::route::Route;
 
 /// Measures of one route.

@@ -1,9 +1,9 @@
 //! The variants of the model (docs/model.md §6), defined once in [`TABLE`], and the
 //! one pipeline of phases 1 and 2 that each variant runs: [`Variant::preprocess`].
 
+use crate::costs::Costs;
 use crate::error::Error;
 use crate::lattice::Lattice;
-use crate::options::Costs;
 use crate::rules::{enlarge_observed, shade_concave_observed, EnlargeStats, ShadeStats};
 use std::time::Instant;
 

@@ -158,7 +158,7 @@ pub(crate) fn bounded_wave_ticks(options: &DiffusionOptions) -> Option<(u64, u64
 /// [`crate::Costs::estimate`] in ticks of `lateral` and `diagonal`: never above the
 /// true cost and consistent, so A*'s pruning keeps every cheapest path.
 pub(crate) fn estimate_ticks(dx: usize, dy: usize, (lateral, diagonal): (u64, u64)) -> u64 {
-    crate::options::estimate(dx, dy, lateral, diagonal)
+    crate::costs::estimate(dx, dy, lateral, diagonal)
 }
 
 /// Integer ticks `(lateral, diagonal)` with the ratio K_D/K_L, if a small one exists.
@@ -199,7 +199,7 @@ fn diagonal_permits(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::options::Costs;
+    use crate::costs::Costs;
 
     fn field(text: &str, options: DiffusionOptions) -> Vec<f64> {
         let lattice = Lattice::from_ascii(text).unwrap();

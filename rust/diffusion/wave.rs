@@ -469,7 +469,7 @@ mod tests {
     use super::super::diffuse_goal_distance;
     use super::super::dijkstra::dijkstra;
     use super::*;
-    use crate::options::Costs;
+    use crate::costs::Costs;
 
     /// A serpentine corridor of `rows` rows of `width` cells with the goal at one end:
     /// the GD grows by about `width` per row.

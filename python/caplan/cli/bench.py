@@ -19,7 +19,7 @@ from rich.table import Table
 from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
 from caplan.bench.timing import format_ms
-from caplan.cli.common import guard, say, stderr, stdout
+from caplan.cli.common import command, say, stderr, stdout
 from caplan.io import DEFAULT_MAX_CELLS
 
 #: The largest room map (cells a side): the largest map the other commands load.
@@ -130,7 +130,7 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
         )
 
 
-@click.command(name="bench")
+@command(name="bench")
 @click.option(
     "--sizes",
     default=",".join(map(str, DEFAULT_SIZES)),
@@ -173,7 +173,6 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
     help="Skip the peak memory measurement (one call less per planner).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of tables.")
-@guard
 def bench(
     sizes: list[int],
     peers: list[str],

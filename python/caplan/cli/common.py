@@ -8,6 +8,7 @@ no route (``plan``) or a run that missed, 2 bad input.
 from __future__ import annotations
 
 import functools
+import inspect
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
@@ -58,6 +59,36 @@ def guard(command: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
+def command(name: str | None = None) -> Callable[[F], click.Command]:
+    """A click command whose bad input is one line and exit code 2 (:func:`guard`)."""
+
+    def make(function: F) -> click.Command:
+        return click.command(name=name)(guard(function))
+
+    return make
+
+
+def option_group(
+    *decorators: Callable[[F], F], into: str, build: Callable[..., Any]
+) -> Callable[[F], F]:
+    """Click options whose values the command receives as one argument ``into``:
+    ``build`` called with them (by their parameter names) makes it."""
+
+    def apply(function: F) -> F:
+        @functools.wraps(function)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            names = inspect.signature(build).parameters
+            values = {name: kwargs.pop(name) for name in names if name in kwargs}
+            kwargs[into] = build(**values)
+            return function(*args, **kwargs)
+
+        for decorator in reversed(decorators):
+            wrapper = decorator(wrapper)
+        return wrapper  # type: ignore[return-value]
+
+    return apply
+
+
 def say(message: str) -> None:
     """A diagnostic on stderr, the text shown as it is (no rich markup)."""
     stderr.print(escape(message))
@@ -66,10 +97,10 @@ def say(message: str) -> None:
 def options(*decorators: Callable[[F], F]) -> Callable[[F], F]:
     """The decorators applied in the order written."""
 
-    def apply(command: F) -> F:
+    def apply(function: F) -> F:
         for decorator in reversed(decorators):
-            command = decorator(command)
-        return command
+            function = decorator(function)
+        return function
 
     return apply
 
@@ -96,7 +127,13 @@ def check_outputs(paths: list[Path | None], overwrite: bool) -> None:
         raise BadInput(one_line(error)) from None
 
 
-map_options = options(
+def _reader(walls: str, unknown: str, max_cells: int) -> Callable[[str], MapData]:
+    """What reads a map with the reading options."""
+    return functools.partial(load_map, walls=walls, unknown=unknown, max_cells=max_cells)
+
+
+#: The options that read a map; the command receives ``read_map(path) -> MapData``.
+map_options = option_group(
     click.option(
         "--walls",
         type=click.Choice(["none", "border"]),
@@ -120,15 +157,34 @@ map_options = options(
         show_default=True,
         help="Refuse maps with more cells than this.",
     ),
+    into="read_map",
+    build=_reader,
 )
 
 
-def load(path: str, walls: str, unknown: str, max_cells: int) -> MapData:
-    """The map of ``path`` with the options of :data:`map_options`."""
-    return load_map(path, walls=walls, unknown=unknown, max_cells=max_cells)
+def _plan_options(
+    inflate: int,
+    kl: float | None,
+    kd: float | None,
+    no_corner_cutting: bool,
+    literal: bool,
+    variant: str = "PATHP+D+S",
+) -> caplan.PlanOptions:
+    """The :class:`caplan.PlanOptions` of the planner options (``--variant`` too, when
+    the command has it)."""
+    return caplan.PlanOptions(
+        variant,
+        inflate=inflate,
+        kl=kl,
+        kd=kd,
+        corner_cutting=not no_corner_cutting,
+        diffusion="literal" if literal else "exact",
+    )
 
 
-planner_options = options(
+#: The options of the planner (and ``--variant`` when the command has it); the command
+#: receives ``options``, a :class:`caplan.PlanOptions`.
+planner_options = option_group(
     click.option(
         "--inflate",
         type=click.IntRange(min=0),
@@ -149,22 +205,9 @@ planner_options = options(
         help="The paper's literal ring-by-ring diffusion instead of the exact one "
         "(docs/model.md §4).",
     ),
+    into="options",
+    build=_plan_options,
 )
-
-
-def plan_options(
-    variant: str, inflate: int, kl: float | None, kd: float | None, no_corner_cutting: bool,
-    literal: bool,
-) -> caplan.PlanOptions:  # fmt: skip
-    """The :class:`caplan.PlanOptions` of the planner options."""
-    return caplan.PlanOptions(
-        variant,
-        inflate=inflate,
-        kl=kl,
-        kd=kd,
-        corner_cutting=not no_corner_cutting,
-        diffusion="literal" if literal else "exact",
-    )
 
 
 def variant_option(help_text: str = "") -> Callable[[F], F]:

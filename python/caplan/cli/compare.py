@@ -7,6 +7,7 @@ import csv
 import io
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,17 +19,15 @@ import caplan
 from caplan import output
 from caplan.cli.common import (
     check_outputs,
-    guard,
-    load,
+    command,
     map_options,
-    plan_options,
     planner_options,
     say,
     stderr,
     stdout,
 )
 from caplan.compare import Comparison, canonical_variants, compare
-from caplan.io import read_movingai_scen
+from caplan.io import MapData, read_movingai_scen
 
 
 class LazyProgress:
@@ -119,7 +118,7 @@ def csv_text(comparisons: list[tuple[str, Comparison]]) -> str:
     return buffer.getvalue()
 
 
-@click.command(name="compare")
+@command(name="compare")
 @click.argument("map_files", metavar="MAP...", nargs=-1, required=True)
 @click.option(
     "--pairs",
@@ -150,25 +149,18 @@ def csv_text(comparisons: list[tuple[str, Comparison]]) -> str:
 )
 @click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
 @map_options
-@guard
 def compare_command(
     map_files: tuple[str, ...],
     pairs: int | None,
     seed: int,
     variant_list: str,
     scen: Path | None,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    no_corner_cutting: bool,
-    literal: bool,
+    options: caplan.PlanOptions,
     csv_path: Path | None,
     as_json: bool,
     plot: Path | None,
     overwrite: bool,
-    walls: str,
-    unknown: str,
-    max_cells: int,
+    read_map: Callable[[str], MapData],
 ) -> None:
     """Compare the variants on random (start, goal) pairs of each MAP (docs/model.md §8).
 
@@ -177,7 +169,6 @@ def compare_command(
     """
     check_outputs([csv_path, plot], overwrite)
     names = canonical_variants([name for name in variant_list.split(",") if name.strip()])
-    chosen = plan_options(names[0], inflate, kl, kd, no_corner_cutting, literal)
     if plot is not None:
         from caplan import plot as plotting
 
@@ -188,7 +179,7 @@ def compare_command(
         scenario_pairs = [(s.start, s.goal) for s in scenarios][: pairs or len(scenarios)]
     comparisons: list[tuple[str, Comparison]] = []
     for map_file in map_files:
-        data = load(map_file, walls, unknown, max_cells)
+        data = read_map(map_file)
         wanted = scenario_pairs if scenario_pairs is not None else (pairs or 50)
         total = len(wanted) if isinstance(wanted, list) else wanted
         bar = LazyProgress(total, f"{Path(map_file).name}")
@@ -198,7 +189,7 @@ def compare_command(
                 pairs=wanted,
                 seed=seed,
                 variants=names,
-                options=chosen,
+                options=options,
                 cell_size=data.cell_size,
                 progress=bar.advance,
             )

@@ -7,24 +7,27 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import click
 from rich.table import Table
 
+import caplan
 from caplan import render
 from caplan.api import phase_lattice
 from caplan.cli.common import (
     BadInput,
     check_outputs,
+    command,
     endpoint_options,
     endpoints,
-    guard,
-    load,
     map_options,
     map_summary,
-    plan_options,
+    one_line,
+    option_group,
     planner_options,
     say,
     stdout,
@@ -38,7 +41,6 @@ from caplan.simulate import (
     ROBOTS,
     Controller,
     Noise,
-    Robot,
     Simulation,
     spread,
 )
@@ -54,14 +56,25 @@ def _duration(seconds: float | None) -> str:
     return f"{int(minutes)}'{rest:04.1f}\""
 
 
-def _robot(
-    name: str,
+@dataclass(frozen=True)
+class Vehicle:
+    """The robot and the controller that drives it, from the robot options."""
+
+    robot: Any
+    controller: Any
+
+
+def _vehicle(
+    robot_name: str,
     wheel_radius: float | None,
     axle: float | None,
     encoder_steps: int | None,
     max_wheel_speed: float | None,
     diameter: float | None,
-) -> Robot:
+    replan: int,
+) -> Vehicle:
+    """The robot of ``--robot`` with the constants given, and the default controller
+    replanning every ``replan`` moves, its speeds capped at the robot's top wheel speed."""
     overrides = {
         "wheel_radius": wheel_radius,
         "axle": axle,
@@ -69,19 +82,16 @@ def _robot(
         "max_wheel_speed": max_wheel_speed,
         "diameter": diameter,
     }
-    changes = {key: value for key, value in overrides.items() if value is not None}
-    return ROBOTS[name].replace(**changes)
-
-
-def _controller(replan: int, robot: Robot) -> Controller:
-    """The default controller replanning every ``replan`` moves, its speeds capped at
-    the robot's top wheel speed."""
+    robot = ROBOTS[robot_name].replace(
+        **{key: value for key, value in overrides.items() if value is not None}
+    )
     default = Controller()
-    return default.replace(
+    controller = default.replace(
         replan_every=replan,
         drive_speed=min(default.drive_speed, robot.max_wheel_speed),
         turn_speed=min(default.turn_speed, robot.max_wheel_speed / 2),
     )
+    return Vehicle(robot, controller)
 
 
 def _cell_size(data: MapData, cell: float | None) -> float:
@@ -92,42 +102,43 @@ def _cell_size(data: MapData, cell: float | None) -> float:
     return data.cell_size or DEFAULT_CELL_SIZE
 
 
-def robot_options(command: Any) -> Any:
-    """The options that choose the robot and override its constants."""
-    options = [
-        click.option(
-            "--robot",
-            "robot_name",
-            type=click.Choice(sorted(ROBOTS)),
-            default="epuck",
-            show_default=True,
-            help="Robot model: the e-puck (wheel radius 20.5 mm, axle 52 mm, 1000 encoder "
-            "steps per turn, top wheel speed 6.28 rad/s, body 71 mm).",
-        ),
-        click.option("--wheel-radius", type=float, help="Override the wheel radius, metres."),
-        click.option("--axle", type=float, help="Override the axle length, metres."),
-        click.option(
-            "--encoder-steps", type=click.IntRange(min=1), help="Override encoder steps per turn."
-        ),
-        click.option("--max-wheel-speed", type=float, help="Override the top wheel speed, rad/s."),
-        click.option("--diameter", type=float, help="Override the body diameter, metres."),
-        click.option(
-            "--cell",
-            type=float,
-            default=None,
-            help=f"Cell size in metres [default: the map's, else {DEFAULT_CELL_SIZE}].",
-        ),
-        click.option(
-            "--replan",
-            type=click.IntRange(min=0),
-            default=5,
-            show_default=True,
-            help="Locate the robot and replan every N moves (0: never).",
-        ),
-    ]
-    for option in reversed(options):
-        command = option(command)
-    return command
+#: The options that choose the robot, override its constants and set the replanning;
+#: the command receives ``vehicle``, a :class:`Vehicle`.
+robot_options = option_group(
+    click.option(
+        "--robot",
+        "robot_name",
+        type=click.Choice(sorted(ROBOTS)),
+        default="epuck",
+        show_default=True,
+        help="Robot model: the e-puck (wheel radius 20.5 mm, axle 52 mm, 1000 encoder "
+        "steps per turn, top wheel speed 6.28 rad/s, body 71 mm).",
+    ),
+    click.option("--wheel-radius", type=float, help="Override the wheel radius, metres."),
+    click.option("--axle", type=float, help="Override the axle length, metres."),
+    click.option(
+        "--encoder-steps", type=click.IntRange(min=1), help="Override encoder steps per turn."
+    ),
+    click.option("--max-wheel-speed", type=float, help="Override the top wheel speed, rad/s."),
+    click.option("--diameter", type=float, help="Override the body diameter, metres."),
+    click.option(
+        "--replan",
+        type=click.IntRange(min=0),
+        default=5,
+        show_default=True,
+        help="Locate the robot and replan every N moves (0: never).",
+    ),
+    into="vehicle",
+    build=_vehicle,
+)
+
+#: ``--cell``: metres per cell when the map gives none.
+cell_option = click.option(
+    "--cell",
+    type=float,
+    default=None,
+    help=f"Cell size in metres [default: the map's, else {DEFAULT_CELL_SIZE}].",
+)
 
 
 def _summary_table(run: Simulation, title: str) -> Table:
@@ -216,12 +227,13 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
     return table
 
 
-@click.command(name="simulate")
+@command(name="simulate")
 @click.argument("map_file", metavar="MAP")
 @endpoint_options
 @variant_option()
 @planner_options
 @robot_options
+@cell_option
 @click.option(
     "--noise",
     type=click.Choice(NOISE_MODELS, case_sensitive=False),
@@ -264,25 +276,13 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
 )
 @click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
 @map_options
-@guard
 def simulate(
     map_file: str,
     start: str | None,
     goal: str | None,
-    variant: str,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    no_corner_cutting: bool,
-    literal: bool,
-    robot_name: str,
-    wheel_radius: float | None,
-    axle: float | None,
-    encoder_steps: int | None,
-    max_wheel_speed: float | None,
-    diameter: float | None,
+    options: caplan.PlanOptions,
+    vehicle: Vehicle,
     cell: float | None,
-    replan: int,
     noise: str,
     seed: int,
     runs: int,
@@ -292,9 +292,7 @@ def simulate(
     output: Path | None,
     animate: Path | None,
     overwrite: bool,
-    walls: str,
-    unknown: str,
-    max_cells: int,
+    read_map: Callable[[str], MapData],
 ) -> None:
     """Drive a simulated robot (an e-puck by default) along the route planned on MAP.
 
@@ -306,18 +304,16 @@ def simulate(
     when every run reached the goal, 1 otherwise, 2 for bad input.
     """
     check_outputs([output, animate], overwrite)
-    chosen = plan_options(variant, inflate, kl, kd, no_corner_cutting, literal)
-    data = load(map_file, walls, unknown, max_cells)
+    data = read_map(map_file)
     start_point, goal_point = endpoints(data, start, goal)
     size = _cell_size(data, cell)
-    robot = _robot(robot_name, wheel_radius, axle, encoder_steps, max_wheel_speed, diameter)
-    controller = _controller(replan, robot)
+    robot, controller = vehicle.robot, vehicle.controller
     model = Noise.preset(noise)
     simulations = run_simulation(
         data.grid,
         start_point,
         goal_point,
-        options=chosen,
+        options=options,
         cell_size=size,
         robot=robot,
         noise=model,
@@ -330,7 +326,7 @@ def simulate(
     first = simulations[0]
     if output is not None or animate is not None:
         lattice = phase_lattice(
-            data.grid, "shaded", start=start_point, goal=goal_point, options=chosen
+            data.grid, "shaded", start=start_point, goal=goal_point, options=options
         )
         if output is not None:
             picture = render.render_trajectory(lattice, simulations)
@@ -342,7 +338,7 @@ def simulate(
     if as_json:
         report = {
             "map": map_summary(data, size),
-            "variant": chosen.variant,
+            "variant": options.variant,
             "start": list(start_point),
             "goal": list(goal_point),
             "robot": robot.to_dict(),
@@ -354,8 +350,8 @@ def simulate(
         }
         click.echo(json.dumps(report))
     else:
-        where = f"{Path(map_file).name}  {chosen.variant}  {start_point} -> {goal_point}"
-        title = f"{where}  noise {noise.lower()}, replan every {replan}"
+        where = f"{Path(map_file).name}  {options.variant}  {start_point} -> {goal_point}"
+        title = f"{where}  noise {noise.lower()}, replan every {controller.replan_every}"
         if runs == 1:
             stdout.print(_summary_table(first, f"{title}, seed {seed}"))
         else:
@@ -367,12 +363,13 @@ def simulate(
     sys.exit(0 if all(run.reached for run in simulations) else 1)
 
 
-@click.command(name="export-webots")
+@command(name="export-webots")
 @click.argument("map_file", metavar="MAP")
 @endpoint_options
 @variant_option()
 @planner_options
 @robot_options
+@cell_option
 @click.option(
     "-o",
     "--output",
@@ -382,30 +379,16 @@ def simulate(
 )
 @click.option("--overwrite", is_flag=True, help="Replace files that exist.")
 @map_options
-@guard
 def export_webots(
     map_file: str,
     start: str | None,
     goal: str | None,
-    variant: str,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    no_corner_cutting: bool,
-    literal: bool,
-    robot_name: str,
-    wheel_radius: float | None,
-    axle: float | None,
-    encoder_steps: int | None,
-    max_wheel_speed: float | None,
-    diameter: float | None,
+    options: caplan.PlanOptions,
+    vehicle: Vehicle,
     cell: float | None,
-    replan: int,
     output: Path,
     overwrite: bool,
-    walls: str,
-    unknown: str,
-    max_cells: int,
+    read_map: Callable[[str], MapData],
 ) -> None:
     """Write a Webots world of MAP with an e-puck at the start, and its controller.
 
@@ -415,27 +398,24 @@ def export_webots(
     --replan moves. The files have been checked against a stand-in of Webots'
     controller module, not in Webots itself.
     """
-    chosen = plan_options(variant, inflate, kl, kd, no_corner_cutting, literal)
-    data = load(map_file, walls, unknown, max_cells)
+    data = read_map(map_file)
     start_point, goal_point = endpoints(data, start, goal)
     size = _cell_size(data, cell)
-    robot = _robot(robot_name, wheel_radius, axle, encoder_steps, max_wheel_speed, diameter)
-    controller = _controller(replan, robot)
     try:
         paths = write_webots(
             data.grid,
             start_point,
             goal_point,
             output,
-            options=chosen,
+            options=options,
             cell_size=size,
-            robot=robot,
-            controller=controller,
+            robot=vehicle.robot,
+            controller=vehicle.controller,
             name=Path(map_file).stem or "caplan",
             source=Path(map_file).name,
             overwrite=overwrite,
         )
     except FileExistsError as error:
-        raise BadInput(f"{str(error).split(';')[0]}; pass --overwrite to replace it") from None
+        raise BadInput(one_line(error)) from None
     for path in (paths.world, paths.controller, paths.config, paths.readme):
         say(f"wrote {path}")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -14,13 +15,11 @@ import caplan
 from caplan import render
 from caplan.cli.common import (
     check_outputs,
+    command,
     endpoint_options,
     endpoints,
-    guard,
-    load,
     map_options,
     map_summary,
-    plan_options,
     planner_options,
     say,
     stdout,
@@ -29,7 +28,7 @@ from caplan.cli.common import (
 from caplan.io import MapData
 
 
-@click.command()
+@command()
 def variants() -> None:
     """List the variants, their aliases and costs (docs/model.md §6)."""
     table = Table(title="variants")
@@ -86,7 +85,7 @@ def plan_report(result: caplan.PlanResult, data: MapData) -> dict[str, Any]:
     return {"map": map_summary(data), **result.to_dict()}
 
 
-@click.command()
+@command()
 @click.argument("map_file", metavar="MAP")
 @endpoint_options
 @variant_option()
@@ -100,24 +99,16 @@ def plan_report(result: caplan.PlanResult, data: MapData) -> dict[str, Any]:
 )
 @click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
 @map_options
-@guard
 def plan(
     map_file: str,
     start: str | None,
     goal: str | None,
-    variant: str,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    no_corner_cutting: bool,
-    literal: bool,
+    options: caplan.PlanOptions,
     as_json: bool,
     output: Path | None,
     animate: Path | None,
     overwrite: bool,
-    walls: str,
-    unknown: str,
-    max_cells: int,
+    read_map: Callable[[str], MapData],
 ) -> None:
     """Plan a route on MAP and print its metrics.
 
@@ -125,8 +116,7 @@ def plan(
     ASCII text map. Exit code 0 with a route, 1 without one, 2 for bad input.
     """
     check_outputs([output, animate], overwrite)
-    chosen = plan_options(variant, inflate, kl, kd, no_corner_cutting, literal)
-    data = load(map_file, walls, unknown, max_cells)
+    data = read_map(map_file)
     start_point, goal_point = endpoints(data, start, goal)
     if animate is not None:
         max_frames = int(max(8, min(300, 2e8 // data.grid.size)))
@@ -134,7 +124,7 @@ def plan(
             data.grid,
             start_point,
             goal_point,
-            options=chosen,
+            options=options,
             cell_size=data.cell_size,
             max_frames=max_frames,
         )
@@ -143,7 +133,7 @@ def plan(
         render.save_gif(images, animate, overwrite=overwrite)
     else:
         result = caplan.plan(
-            data.grid, start_point, goal_point, options=chosen, cell_size=data.cell_size
+            data.grid, start_point, goal_point, options=options, cell_size=data.cell_size
         )
     if output is not None:
         picture = render.render_overlay(result.lattice, {result.variant: result.route})

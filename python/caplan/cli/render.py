@@ -3,6 +3,7 @@ heat map."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import click
@@ -13,18 +14,17 @@ from caplan import render
 from caplan.cli.common import (
     BadInput,
     check_outputs,
-    guard,
-    load,
+    command,
     map_options,
     parse_point,
-    plan_options,
     planner_options,
     say,
     variant_option,
 )
+from caplan.io import MapData
 
 
-@click.command(name="render")
+@command(name="render")
 @click.argument("map_file", metavar="MAP")
 @click.option(
     "-o",
@@ -47,40 +47,31 @@ from caplan.cli.common import (
 @click.option("--scale", type=click.IntRange(min=1), default=None, help="Pixels per cell.")
 @click.option("--overwrite", is_flag=True, help="Replace the output file if it exists.")
 @map_options
-@guard
 def render_command(
     map_file: str,
     output: Path,
     phase: str,
-    variant: str,
     goal: str | None,
-    inflate: int,
-    kl: float | None,
-    kd: float | None,
-    no_corner_cutting: bool,
-    literal: bool,
+    options: caplan.PlanOptions,
     scale: int | None,
     overwrite: bool,
-    walls: str,
-    unknown: str,
-    max_cells: int,
+    read_map: Callable[[str], MapData],
 ) -> None:
     """Draw the lattice of MAP after a phase, or its goal distance as a heat map."""
     check_outputs([output], overwrite)
-    chosen = plan_options(variant, inflate, kl, kd, no_corner_cutting, literal)
-    data = load(map_file, walls, unknown, max_cells)
+    data = read_map(map_file)
     if phase == "distance":
         goal_point = parse_point(goal, "--goal") or data.goal
         if goal_point is None:
             raise BadInput(f"{data.source}: the map has no goal; pass --goal X,Y")
-        field = caplan.goal_distance(data.grid, goal_point, options=chosen)
-        lattice = caplan.preprocess(data.grid, options=chosen.replace(variant="PATHP+D"))
+        field = caplan.goal_distance(data.grid, goal_point, options=options)
+        lattice = caplan.preprocess(data.grid, options=options.replace(variant="PATHP+D"))
         picture = render.render_distance(field, lattice, scale=scale)
         finite = field[np.isfinite(field)]
         say(f"goal distance from 0 to {finite.max() if finite.size else float('inf'):g}")
     else:
         lattice = caplan.phase_lattice(
-            data.grid, phase, start=data.start, goal=data.goal, options=chosen
+            data.grid, phase, start=data.start, goal=data.goal, options=options
         )
         picture = render.render_lattice(lattice, scale=scale)
     render.save_picture(picture, output, overwrite=overwrite)

@@ -8,11 +8,11 @@ import click
 from rich.table import Table
 
 import caplan
-from caplan.cli.common import check_outputs, guard, say, stderr, stdout
+from caplan.cli.common import check_outputs, command, say, stderr, stdout
 from caplan.cli.compare import comparison_tables
 
 
-@click.command(name="reproduce")
+@command(name="reproduce")
 @click.option(
     "--out",
     type=click.Path(path_type=Path, file_okay=False),
@@ -25,7 +25,6 @@ from caplan.cli.compare import comparison_tables
 )
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random pairs.")
 @click.option("--overwrite", is_flag=True, help="Replace an existing report in --out.")
-@guard
 def reproduce_command(out: Path, pairs: int, seed: int, overwrite: bool) -> None:
     """Rerun the paper's experiments on E1, E2, E3 and write OUT/report.md.
 
