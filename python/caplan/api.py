@@ -246,9 +246,9 @@ def trace(
     goal: Sequence[int],
     variant: str | None = None,
     *,
+    max_frames: int = 300,
     options: PlanOptions | None = None,
     cell_size: float | None = None,
-    max_frames: int = 300,
     **fields: Any,
 ) -> Trace:
     """Plan like :func:`plan` and record frames: the map, each enlargement and ECR step,

@@ -142,7 +142,8 @@ def simulation_options(
     )
 
 
-def _cell_size(cell_size: float | None) -> float:
+def cell_size_or_default(cell_size: float | None) -> float:
+    """``cell_size`` checked, or :data:`DEFAULT_CELL_SIZE` for ``None``."""
     size = DEFAULT_CELL_SIZE if cell_size is None else float(cell_size)
     if not (size > 0 and math.isfinite(size)):
         raise ParameterError(f"cell_size must be a positive number of metres, not {cell_size!r}")
@@ -220,7 +221,7 @@ def simulate(
         as_point("start", start),
         as_point("goal", goal),
         simulation_options(**settings),
-        cell_size=_cell_size(cell_size),
+        cell_size=cell_size_or_default(cell_size),
         seeds=list(range(first_seed, first_seed + count)),
     )
     return results[0] if runs is None else results
@@ -315,5 +316,5 @@ def navigator(
         as_point("start", start),
         as_point("goal", goal),
         simulation_options(**settings),
-        cell_size=_cell_size(cell_size),
+        cell_size=cell_size_or_default(cell_size),
     )

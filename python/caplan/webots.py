@@ -38,7 +38,7 @@ import numpy as np
 from caplan import _core, output
 from caplan.api import PlanOptions, as_grid, as_point, plan, plan_options
 from caplan.errors import ParameterError
-from caplan.simulate import DEFAULT_CELL_SIZE, Controller, Robot
+from caplan.simulate import DEFAULT_CELL_SIZE, Controller, Robot, cell_size_or_default
 
 #: Webots release whose world format and PROTO files the world uses.
 WEBOTS_RELEASE = "R2023b"
@@ -312,7 +312,7 @@ def export_webots(
     """
     cells = as_grid(grid)
     start_point, goal_point = as_point("start", start), as_point("goal", goal)
-    size = DEFAULT_CELL_SIZE if cell_size is None else float(cell_size)
+    size = cell_size_or_default(cell_size)
     robot = Robot() if robot is None else robot
     controller = Controller() if controller is None else controller
     step_ms = controller.control_period * 1000

@@ -121,14 +121,24 @@ impl BitPlane {
 
 impl fmt::Debug for BitPlane {
     fn fmt(&self, formatter: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for y in 0..self.height {
-            let line: String = (0..self.width)
-                .map(|x| if self.get(x, y) { '1' } else { '0' })
-                .collect();
-            writeln!(formatter, "{line}")?;
-        }
-        Ok(())
+        write_cells(formatter, self.width, self.height, |x, y| self.get(x, y))
     }
+}
+
+/// The cells of a plane as rows of `0` and `1`, for `Debug`.
+pub(crate) fn write_cells(
+    formatter: &mut fmt::Formatter<'_>,
+    width: usize,
+    height: usize,
+    get: impl Fn(usize, usize) -> bool,
+) -> fmt::Result {
+    for y in 0..height {
+        let line: String = (0..width)
+            .map(|x| if get(x, y) { '1' } else { '0' })
+            .collect();
+        writeln!(formatter, "{line}")?;
+    }
+    Ok(())
 }
 
 /// Calls `visit(x, y)` for every true cell of the plane, row by row.

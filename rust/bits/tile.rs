@@ -160,13 +160,7 @@ impl TilePlane {
 
 impl fmt::Debug for TilePlane {
     fn fmt(&self, formatter: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for y in 0..self.height {
-            let line: String = (0..self.width)
-                .map(|x| if self.get(x, y) { '1' } else { '0' })
-                .collect();
-            writeln!(formatter, "{line}")?;
-        }
-        Ok(())
+        super::write_cells(formatter, self.width, self.height, |x, y| self.get(x, y))
     }
 }
 

@@ -315,17 +315,7 @@ mod tests {
 
     #[test]
     fn boxes_cover_every_solid_cell_once() {
-        let text = "WWWWW\nW.#.W\nW.#.W\nW...W\nWWWWW";
-        let rows: Vec<&str> = text.lines().collect();
-        let cells: Vec<u8> = rows
-            .iter()
-            .flat_map(|row| row.chars())
-            .map(|c| match c {
-                'W' => 1,
-                '#' => 2,
-                _ => 0,
-            })
-            .collect();
+        let (_, _, cells) = crate::lattice::map_from_text("WWWWW\nW.#.W\nW.#.W\nW...W\nWWWWW");
         let boxes = solid_boxes(&Grid::new(5, 5, &cells).unwrap());
         let mut covered = [0u8; 25];
         for [x0, y0, x1, y1, code] in &boxes {

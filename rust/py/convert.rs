@@ -84,6 +84,18 @@ pub fn point(endpoint: Endpoint, value: &Bound<'_, PyAny>, grid: &Grid<'_>) -> P
     }
 }
 
+/// The start and the goal of a plan on `grid`, from their Python pairs.
+pub fn endpoints(
+    grid: &Grid<'_>,
+    start: &Bound<'_, PyAny>,
+    goal: &Bound<'_, PyAny>,
+) -> PyResult<(Point, Point)> {
+    Ok((
+        point(Endpoint::Start, start, grid)?,
+        point(Endpoint::Goal, goal, grid)?,
+    ))
+}
+
 /// A `[y, x]` array of a row-major buffer.
 pub fn array_2d<'py, T: numpy::Element>(
     py: Python<'py>,

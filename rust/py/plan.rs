@@ -1,7 +1,7 @@
 //! Bindings of planning: `plan`, `trace`, `astar`, `plan_many`, `preprocess`,
 //! `goal_distance`, `border_walls`, the variant table, and the result classes.
 
-use super::convert::{array_2d, point, points_array, Cells};
+use super::convert::{array_2d, endpoints, point, points_array, Cells};
 use super::options::PyPlanOptions;
 use crate::error::Endpoint;
 use crate::metrics::Metrics;
@@ -257,10 +257,7 @@ fn py_plan(
 ) -> PyResult<PyPlanResult> {
     let cells = Cells::of(&grid);
     let map = cells.grid(cell_size)?;
-    let endpoints = (
-        point(Endpoint::Start, start, &map)?,
-        point(Endpoint::Goal, goal, &map)?,
-    );
+    let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
     let result = py.detach(|| planner::plan(&map, endpoints.0, endpoints.1, &options))?;
     plan_result(py, endpoints, result)
@@ -282,10 +279,7 @@ fn py_trace<'py>(
 ) -> PyResult<(PyPlanResult, Bound<'py, PyArray3<u8>>, Vec<String>)> {
     let cells = Cells::of(&grid);
     let map = cells.grid(cell_size)?;
-    let endpoints = (
-        point(Endpoint::Start, start, &map)?,
-        point(Endpoint::Goal, goal, &map)?,
-    );
+    let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
     let (result, frames) =
         py.detach(|| trace::trace_plan(&map, endpoints, &options, max_frames))?;
@@ -314,10 +308,7 @@ fn py_astar(
 ) -> PyResult<PyPlanResult> {
     let cells = Cells::of(&grid);
     let map = cells.grid(cell_size)?;
-    let endpoints = (
-        point(Endpoint::Start, start, &map)?,
-        point(Endpoint::Goal, goal, &map)?,
-    );
+    let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
     let found = py.detach(|| astar::astar(&map, endpoints.0, endpoints.1, &options))?;
     let stats = PhaseStats {

@@ -227,6 +227,29 @@ endpoint_options = options(
 )
 
 
+#: The map and the route's endpoints and planner: what every command that plans a
+#: route takes first (``MAP``, ``--start``, ``--goal``, ``--variant``, the planner
+#: options).
+route_inputs = options(
+    click.argument("map_file", metavar="MAP"),
+    endpoint_options,
+    variant_option(),
+    planner_options,
+)
+
+
+def picture_outputs(output_help: str, animate_help: str) -> Callable[[F], F]:
+    """``--json``, ``-o`` (a picture), ``--animate`` (a GIF) and ``--overwrite``."""
+    return options(
+        click.option(
+            "--json", "as_json", is_flag=True, help="Print one JSON object instead of tables."
+        ),
+        click.option("-o", "--output", type=click.Path(path_type=Path), help=output_help),
+        click.option("--animate", type=click.Path(path_type=Path), help=animate_help),
+        click.option("--overwrite", is_flag=True, help="Replace output files that exist."),
+    )
+
+
 def endpoints(
     data: MapData, start: str | None, goal: str | None
 ) -> tuple[tuple[int, int], tuple[int, int]]:

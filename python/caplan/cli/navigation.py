@@ -22,16 +22,15 @@ from caplan.cli.common import (
     BadInput,
     check_outputs,
     command,
-    endpoint_options,
     endpoints,
     map_options,
     map_summary,
     one_line,
     option_group,
-    planner_options,
+    picture_outputs,
+    route_inputs,
     say,
     stdout,
-    variant_option,
 )
 from caplan.io import MapData
 from caplan.simulate import (
@@ -228,10 +227,7 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
 
 
 @command(name="simulate")
-@click.argument("map_file", metavar="MAP")
-@endpoint_options
-@variant_option()
-@planner_options
+@route_inputs
 @robot_options
 @cell_option
 @click.option(
@@ -264,17 +260,10 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
     show_default=True,
     help="Simulated seconds after which a run gives up.",
 )
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object instead of tables.")
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(path_type=Path),
-    help="Write a PNG of the planned route and the driven trajectories.",
+@picture_outputs(
+    "Write a picture of the planned route and the driven trajectories.",
+    "Write an animated GIF of the first run.",
 )
-@click.option(
-    "--animate", type=click.Path(path_type=Path), help="Write an animated GIF of the first run."
-)
-@click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
 @map_options
 def simulate(
     map_file: str,
@@ -364,10 +353,7 @@ def simulate(
 
 
 @command(name="export-webots")
-@click.argument("map_file", metavar="MAP")
-@endpoint_options
-@variant_option()
-@planner_options
+@route_inputs
 @robot_options
 @cell_option
 @click.option(

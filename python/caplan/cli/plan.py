@@ -16,14 +16,13 @@ from caplan import render
 from caplan.cli.common import (
     check_outputs,
     command,
-    endpoint_options,
     endpoints,
     map_options,
     map_summary,
-    planner_options,
+    picture_outputs,
+    route_inputs,
     say,
     stdout,
-    variant_option,
 )
 from caplan.io import MapData
 
@@ -86,18 +85,11 @@ def plan_report(result: caplan.PlanResult, data: MapData) -> dict[str, Any]:
 
 
 @command()
-@click.argument("map_file", metavar="MAP")
-@endpoint_options
-@variant_option()
-@planner_options
-@click.option("--json", "as_json", is_flag=True, help="Print one JSON object instead of tables.")
-@click.option("-o", "--output", type=click.Path(path_type=Path), help="Write an overlay picture.")
-@click.option(
-    "--animate",
-    type=click.Path(path_type=Path),
-    help="Write an animated GIF of the phases: enlargement, ECR steps, diffusion, route.",
+@route_inputs
+@picture_outputs(
+    "Write an overlay picture (PNG, JPEG, …: the format its suffix names).",
+    "Write an animated GIF of the phases: enlargement, ECR steps, diffusion, route.",
 )
-@click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
 @map_options
 def plan(
     map_file: str,

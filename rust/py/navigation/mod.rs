@@ -9,9 +9,9 @@ mod classes;
 mod navigator;
 mod run;
 
-use super::convert::{point, Cells, Keywords};
+use super::convert::{endpoints, Cells, Keywords};
 use super::options::PyPlanOptions;
-use crate::error::{Endpoint, Error};
+use crate::error::Error;
 use crate::navigation::{self, ContactMode, Noise, Options, Slip};
 use classes::{PyController, PyNoise, PyRobot};
 use numpy::ndarray::Array2;
@@ -163,10 +163,7 @@ fn py_simulate(
 ) -> PyResult<Vec<PyRun>> {
     let cells = Cells::of(&grid);
     let map = cells.grid(Some(cell_size))?;
-    let (start, goal) = (
-        point(Endpoint::Start, start, &map)?,
-        point(Endpoint::Goal, goal, &map)?,
-    );
+    let (start, goal) = endpoints(&map, start, goal)?;
     let core = &options.options;
     let runs = py.detach(|| navigation::simulate_many(&map, start, goal, core, &seeds))?;
     let setup = Setup {

@@ -1,9 +1,8 @@
 //! The robot's side of navigation as a Python class, for a controller that drives a
 //! real or simulated robot.
 
-use super::super::convert::{point, points_array, Cells};
+use super::super::convert::{endpoints, points_array, Cells};
 use super::PySimulationOptions;
-use crate::error::Endpoint;
 use crate::navigation::{Action, Navigator, Pose};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -34,8 +33,7 @@ impl PyNavigator {
     ) -> PyResult<PyNavigator> {
         let cells = Cells::of(&grid);
         let map = cells.grid(Some(cell_size))?;
-        let start = point(Endpoint::Start, start, &map)?;
-        let goal = point(Endpoint::Goal, goal, &map)?;
+        let (start, goal) = endpoints(&map, start, goal)?;
         let inner = Navigator::new(&map, start, goal, &options.options)?;
         Ok(PyNavigator {
             inner,
