@@ -170,7 +170,7 @@ impl PyPlanOptions {
     fn __repr__(&self) -> String {
         let cost = |value: Option<f64>| value.map_or("None".to_string(), |v| format!("{v:?}"));
         format!(
-            "PlanOptions(variant={:?}, inflate={}, kl={}, kd={}, corner_cutting={}, diffusion={:?})",
+            "PlanOptions(variant='{}', inflate={}, kl={}, kd={}, corner_cutting={}, diffusion='{}')",
             self.variant(),
             self.inflate(),
             cost(self.kl()),

@@ -17,8 +17,8 @@ from click.testing import CliRunner
 
 import caplan
 from caplan import bench
-from caplan.cli import bench as bench_cli
 from caplan.bench import timing as bench_timing
+from caplan.cli import bench as bench_cli
 
 SIZE = 64
 

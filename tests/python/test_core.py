@@ -273,7 +273,10 @@ def test_numpy_integer_points() -> None:
 @pytest.mark.parametrize("literal", [False, True])
 def test_one_cell_map(variant: str, literal: bool) -> None:
     plan = caplan.plan(
-        np.zeros((1, 1), np.uint8), start=(0, 0), goal=(0, 0), variant=variant,
+        np.zeros((1, 1), np.uint8),
+        start=(0, 0),
+        goal=(0, 0),
+        variant=variant,
         diffusion="literal" if literal else "exact",
     )
     assert plan.route is not None
@@ -538,7 +541,9 @@ def test_metrics(variant: str) -> None:
 
 def test_literal_route_costs_at_least_exact() -> None:
     exact = caplan.plan(ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D")
-    literal = caplan.plan(ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D", diffusion="literal")
+    literal = caplan.plan(
+        ROOM, start=ROOM_START, goal=ROOM_GOAL, variant="PATHP+D", diffusion="literal"
+    )
     assert literal.route is not None
     assert tuple(literal.route[0]) == ROOM_START
     assert tuple(literal.route[-1]) == ROOM_GOAL

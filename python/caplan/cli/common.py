@@ -136,12 +136,13 @@ def _reader(walls: str, unknown: str, max_cells: int) -> Callable[[str], MapData
 map_options = option_group(
     click.option(
         "--walls",
-        type=click.Choice(["none", "border"]),
-        default="none",
+        type=click.Choice(["auto", "border", "none"]),
+        default="auto",
         show_default=True,
-        help="For formats without a wall class: 'border' makes the blocked regions "
-        "that touch the map's border walls (ECR then shades only internal "
-        "obstacles); 'none' keeps every blocked cell an obstacle.",
+        help="Maps without a wall class (ROS, Moving AI, greyscale): 'auto' (or 'border') "
+        "makes the blocked regions that touch the map's border walls, so ECR shades only "
+        "internal obstacles; 'none' keeps every blocked cell an obstacle. Palette and "
+        "ASCII maps keep their own classes (docs/model.md §11).",
     ),
     click.option(
         "--unknown",

@@ -74,7 +74,7 @@ def load_map(
     InvalidMapError
         Unknown format, malformed content, unknown colours, several starts or goals,
         an empty map or one over ``max_cells``.
-    ValueError
+    ParameterError
         A bad ``walls``, ``unknown``, ``tolerance`` or ``max_cells``.
 
     Examples
