@@ -138,6 +138,11 @@ impl Lattice {
         self.goal = Some(point);
     }
 
+    /// Places or removes both endpoints (cells free or already endpoints).
+    pub(crate) fn set_endpoints(&mut self, start: Option<Point>, goal: Option<Point>) {
+        (self.start, self.goal) = (start, goal);
+    }
+
     /// The state cells outside the lattice behave as (wall, docs/model.md §0).
     pub fn outside(&self) -> CellState {
         self.outside

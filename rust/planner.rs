@@ -109,34 +109,83 @@ pub fn plan_observed(
         }
         observe(stage, lattice);
     });
-    let mut stats = PhaseStats {
+    let stats = PhaseStats {
         enlarge_steps: done.enlarge.steps,
         enlarged_cells: done.enlarge.virtual_obstacles + done.enlarge.virtual_walls,
         shade_steps: done.shade.steps,
         shaded_cells: done.shade.cells,
         ..PhaseStats::default()
     };
-    let mut timings = PhaseTimings {
+    let timings = PhaseTimings {
         enlarge: done.seconds[0],
         shade: done.seconds[1],
         ..PhaseTimings::default()
     };
+    let preprocessed = Preprocessed {
+        variant,
+        lattice,
+        stats,
+        timings,
+    };
+    finish_plan(
+        preprocessed,
+        || unshaded,
+        None,
+        &diffusion,
+        (start, grid.cell_size()),
+    )
+}
 
+/// A lattice after phases 1 and 2, with the start and goal in it, and what those
+/// phases did.
+pub(crate) struct Preprocessed {
+    pub(crate) variant: Variant,
+    pub(crate) lattice: Lattice,
+    pub(crate) stats: PhaseStats,
+    pub(crate) timings: PhaseTimings,
+}
+
+/// Phases 3 and 4 on a preprocessed lattice: the goal distance (`field`, when it is
+/// already known, else diffused), the route from `start` and its metrics on cells of
+/// `cell_size` metres, with the shading dropped (the lattice of phase 1 that
+/// `unshaded` gives) when it cuts the goal off (docs/model.md §3).
+///
+/// # Errors
+/// Those of the diffusion (a lattice without goal).
+pub(crate) fn finish_plan(
+    preprocessed: Preprocessed,
+    unshaded: impl FnOnce() -> Option<Lattice>,
+    field: Option<DistanceField>,
+    diffusion: &DiffusionOptions,
+    (start, cell_size): (Point, f64),
+) -> Result<Plan, Error> {
+    let Preprocessed {
+        variant,
+        mut lattice,
+        mut stats,
+        mut timings,
+    } = preprocessed;
     let clock = Instant::now();
     let mut route_seconds = 0.0;
-    let (mut field, mut route) = timed_field_and_route(
-        &lattice,
-        &diffusion,
-        start,
-        BOUNDED_FROM_CELLS,
-        &mut route_seconds,
-    )?;
+    let (mut field, mut route) = match field {
+        Some(field) => {
+            let route = timed_route(&lattice, &field, diffusion, &mut route_seconds);
+            (field, route)
+        }
+        None => timed_field_and_route(
+            &lattice,
+            diffusion,
+            start,
+            BOUNDED_FROM_CELLS,
+            &mut route_seconds,
+        )?,
+    };
     let mut shading_dropped = false;
-    if let Some(unshaded) = unshaded {
-        if !field.get(start.0, start.1).is_finite() && stats.shaded_cells > 0 {
+    if !field.get(start.0, start.1).is_finite() && stats.shaded_cells > 0 {
+        if let Some(unshaded) = unshaded() {
             let fallback = timed_field_and_route(
                 &unshaded,
-                &diffusion,
+                diffusion,
                 start,
                 BOUNDED_FROM_CELLS,
                 &mut route_seconds,
@@ -155,7 +204,7 @@ pub fn plan_observed(
     let clock = Instant::now();
     let metrics = route
         .as_ref()
-        .map(|route| measure(route, diffusion.costs, grid.cell_size()));
+        .map(|route| measure(route, diffusion.costs, cell_size));
     stats.route_steps = metrics.map_or(0, |metrics| metrics.moves);
     timings.route = route_seconds + clock.elapsed().as_secs_f64();
 
@@ -171,6 +220,19 @@ pub fn plan_observed(
     })
 }
 
+/// [`extract_route`], adding the seconds it took to `route_seconds`.
+fn timed_route(
+    lattice: &Lattice,
+    field: &DistanceField,
+    diffusion: &DiffusionOptions,
+    route_seconds: &mut f64,
+) -> Option<Route> {
+    let clock = Instant::now();
+    let route = extract_route(lattice, field, diffusion);
+    *route_seconds += clock.elapsed().as_secs_f64();
+    route
+}
+
 /// [`field_and_route`] with the routes extracted by [`extract_route`], adding the
 /// seconds spent extracting them to `route_seconds`.
 fn timed_field_and_route(
@@ -181,10 +243,7 @@ fn timed_field_and_route(
     route_seconds: &mut f64,
 ) -> Result<(DistanceField, Option<Route>), Error> {
     field_and_route(lattice, diffusion, start, bounded_from_cells, |field| {
-        let clock = Instant::now();
-        let route = extract_route(lattice, field, diffusion);
-        *route_seconds += clock.elapsed().as_secs_f64();
-        route
+        timed_route(lattice, field, diffusion, route_seconds)
     })
 }
 

@@ -58,6 +58,11 @@ impl DistanceField {
         &self.values
     }
 
+    /// All values, mutable (for fields kept up to date cell by cell).
+    pub(crate) fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
     /// Consumes the field into its values.
     pub fn into_values(self) -> Vec<f64> {
         self.values
@@ -162,7 +167,7 @@ pub(crate) fn estimate_ticks(dx: usize, dy: usize, (lateral, diagonal): (u64, u6
 }
 
 /// Integer ticks `(lateral, diagonal)` with the ratio K_D/K_L, if a small one exists.
-fn tick_ratio(lateral_cost: f64, diagonal_cost: f64) -> Option<(u64, u64)> {
+pub(crate) fn tick_ratio(lateral_cost: f64, diagonal_cost: f64) -> Option<(u64, u64)> {
     let ratio = diagonal_cost / lateral_cost;
     (1..=MAX_TICKS).find_map(|lateral| {
         let diagonal = (ratio * lateral as f64).round();

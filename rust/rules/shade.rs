@@ -51,8 +51,15 @@ pub fn shade_concave(lattice: &mut Lattice) -> ShadeStats {
 
 /// [`shade_concave`], calling `observe` with the lattice after each step that shaded
 /// something (for animations).
-pub fn shade_concave_observed(
+pub fn shade_concave_observed(lattice: &mut Lattice, observe: impl FnMut(&Lattice)) -> ShadeStats {
+    shade_concave_except(lattice, None, observe)
+}
+
+/// [`shade_concave_observed`] with the cells of `frozen` never shaded: a window of a
+/// lattice whose border cells are known to keep their states.
+pub(crate) fn shade_concave_except(
     lattice: &mut Lattice,
+    frozen: Option<&BitPlane>,
     mut observe: impl FnMut(&Lattice),
 ) -> ShadeStats {
     let mut stats = ShadeStats::default();
@@ -76,24 +83,12 @@ pub fn shade_concave_observed(
         changes.clear();
         for &index in &active {
             let (y, word) = (index / words_per_row, index % words_per_row);
-            let free = t_plane.words()[index] & !lattice.endpoint_word(y, word);
+            let frozen_bits = frozen.map_or(0, |plane| plane.words()[index]);
+            let free = t_plane.words()[index] & !lattice.endpoint_word(y, word) & !frozen_bits;
             if free == 0 {
                 continue;
             }
-            // B and T of the eight neighbours, in ring order.
-            let b = ring_words(&b_plane, y, word, outside_in_b);
-            let t = ring_words(&t_plane, y, word, false);
-            let mut triggered = 0;
-            for (corner, shared, ends) in CORNER_PATTERNS {
-                // A free corner, the three ring cells both runs share in B, and one of
-                // the two run ends in B.
-                triggered |= t[corner]
-                    & b[shared[0]]
-                    & b[shared[1]]
-                    & b[shared[2]]
-                    & (b[ends[0]] | b[ends[1]]);
-            }
-            let shaded = free & triggered;
+            let shaded = free & triggers(&b_plane, &t_plane, (y, word), outside_in_b);
             if shaded != 0 {
                 changes.push((index, shaded));
             }
@@ -126,6 +121,28 @@ pub fn shade_concave_observed(
         observe(lattice);
     }
     stats
+}
+
+/// The cells of word `word` of row `y` whose pattern fires (docs/model.md §3), with B
+/// the cells of `b_plane` (`outside_in_b` beyond the lattice) and T those of
+/// `t_plane`: some corner in T with the three ring cells both its runs share in B and
+/// one of the two run ends in B. Whether the cell itself may be shaded is the caller's.
+#[inline]
+pub(crate) fn triggers(
+    b_plane: &BitPlane,
+    t_plane: &BitPlane,
+    (y, word): (usize, usize),
+    outside_in_b: bool,
+) -> u64 {
+    // B and T of the eight neighbours, in ring order.
+    let b = ring_words(b_plane, y, word, outside_in_b);
+    let t = ring_words(t_plane, y, word, false);
+    let mut triggered = 0;
+    for (corner, shared, ends) in CORNER_PATTERNS {
+        triggered |=
+            t[corner] & b[shared[0]] & b[shared[1]] & b[shared[2]] & (b[ends[0]] | b[ends[1]]);
+    }
+    triggered
 }
 
 #[cfg(test)]

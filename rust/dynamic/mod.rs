@@ -1,0 +1,556 @@
+//! Dynamic maps: a [`Planner`] keeps the lattice of phases 1 and 2 and the goal
+//! distance of one goal, and repairs them locally when map cells change, so that a plan
+//! from any start equals the whole plan on the current map.
+//!
+//! - [`lattice`]: phases 1 and 2 kept up to date, change group by change group
+//!   ([`enlarge`] within `inflate` cells, [`shade`] in a region grown until it holds).
+//! - [`field`]: the goal distance in the exact wave's ticks, repaired by a raise and a
+//!   lower wave ([`queue`] keeps their cells in tick order).
+//! - [`update`]: what the last change and plan did.
+//!
+//! A plan reads the kept field when the start lies on a cell the goal-only lattice
+//! leaves free (a robot's own cell normally is) and the diffusion is exact with a wave
+//! clock. Otherwise it computes what depends on the start for that call: the
+//! literal and stop-at-start diffusions stop at the start, costs without a wave clock
+//! are diffused once per change, a start on an enlarged or shaded cell changes the
+//! lattice around it (the whole plan is made), and dropping the shading needs the
+//! field of the enlarged lattice (docs/model.md §3). [`update::Update::plan`] says which.
+
+mod enlarge;
+mod field;
+pub(crate) mod lattice;
+mod queue;
+mod shade;
+mod steps;
+pub mod update;
+pub(crate) mod window;
+
+#[cfg(test)]
+mod tests;
+
+use crate::costs::Costs;
+use crate::diffusion::{diffuse_goal_distance, tick_ratio, DistanceField};
+use crate::error::{Endpoint, Error};
+use crate::grid::Grid;
+use crate::lattice::{check_cells, Lattice, Point};
+use crate::metrics::{measure, Metrics};
+use crate::options::{Diffusion, PlanOptions};
+use crate::planner::{finish_plan, plan, PhaseStats, PhaseTimings, Plan, Preprocessed};
+use crate::route::{extract_route, Route};
+use crate::state::CellState;
+use field::TickField;
+use lattice::{DynamicLattice, LatticeRepair};
+use std::time::Instant;
+use update::{Change, Method, PhaseUpdate, PlanSource, PlanUpdate, Update};
+use window::Pins;
+
+/// How the planner keeps its goal distance.
+enum Field {
+    /// Exact with a wave clock: in ticks, repaired at every change.
+    Ticks(TickField),
+    /// Exact with other costs: diffused at the first plan after a change.
+    Cached(Option<DistanceField>),
+    /// Literal or stop-at-start: diffused for each plan, since it stops at the start.
+    PerPlan,
+}
+
+/// A route alone, without the field and lattice a [`Plan`] copies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoutePlan {
+    /// The route, or `None` when the start has no goal distance.
+    pub route: Option<Route>,
+    /// Its metrics.
+    pub metrics: Option<Metrics>,
+    /// The shading was dropped (docs/model.md §3).
+    pub shading_dropped: bool,
+}
+
+/// A planner for one goal on a map that changes: `plan(start)` equals
+/// [`plan`]`(map, start, goal, options)` on the current map, route, metrics, goal
+/// distance, lattice and step counts alike, after any sequence of changes.
+///
+/// ```
+/// use caplan::dynamic::Planner;
+/// use caplan::{plan, Grid, PlanOptions};
+/// let mut cells = vec![0u8; 12 * 8];
+/// let grid = Grid::new(12, 8, &cells).unwrap();
+/// let options = PlanOptions::default();
+/// let mut planner = Planner::new(&grid, (10, 4), &options).unwrap();
+/// planner.set_cells(&[(5, 3), (5, 4), (5, 5)], 2).unwrap();
+/// for index in [3, 4, 5] {
+///     cells[index * 12 + 5] = 2;
+/// }
+/// let now = Grid::new(12, 8, &cells).unwrap();
+/// let kept = planner.plan((1, 4)).unwrap();
+/// let whole = plan(&now, (1, 4), (10, 4), &options).unwrap();
+/// assert_eq!(kept.route, whole.route);
+/// assert_eq!(kept.field.values(), whole.field.values());
+/// ```
+pub struct Planner {
+    options: PlanOptions,
+    costs: Costs,
+    cell_size: f64,
+    goal: Point,
+    lattice: DynamicLattice,
+    field: Field,
+    last_update: Update,
+}
+
+impl Planner {
+    /// A planner on `grid` towards `goal` with `options`: every phase runs once on the
+    /// whole map.
+    ///
+    /// # Errors
+    /// [`Error::Parameter`] for a bad option, and those of [`Grid::check_endpoint`] for
+    /// the goal.
+    pub fn new(grid: &Grid<'_>, goal: Point, options: &PlanOptions) -> Result<Planner, Error> {
+        let clock = Instant::now();
+        let costs = options.costs()?;
+        grid.check_endpoint(Endpoint::Goal, goal)?;
+        let map = (grid.width(), grid.height(), grid.cells().to_vec());
+        let pins = Pins {
+            start: None,
+            goal: Some(goal),
+        };
+        let lattice = DynamicLattice::new(map, options.variant, options.inflate, pins)?;
+        let mut planner = Planner {
+            options: *options,
+            costs,
+            cell_size: grid.cell_size(),
+            goal,
+            lattice,
+            field: Field::PerPlan,
+            last_update: Update::default(),
+        };
+        planner.field = planner.new_field()?;
+        let whole = PhaseUpdate {
+            method: Method::Whole,
+            cells: grid.width() * grid.height(),
+            seconds: 0.0,
+        };
+        planner.last_update = Update {
+            enlarge: whole,
+            shade: whole,
+            diffuse: PhaseUpdate {
+                method: planner.field_method(Method::Whole),
+                ..whole
+            },
+            seconds: clock.elapsed().as_secs_f64(),
+            ..Update::default()
+        };
+        Ok(planner)
+    }
+
+    /// The field for the current lattice, from scratch.
+    fn new_field(&self) -> Result<Field, Error> {
+        let diffusion = self.options.diffusion_options(None)?;
+        let ticks = tick_ratio(self.costs.lateral(), self.costs.diagonal());
+        let (width, height) = self.lattice.shape();
+        Ok(match (self.options.diffusion, ticks) {
+            (Diffusion::Exact, Some(ticks)) if TickField::fits(width * height, ticks) => {
+                Field::Ticks(TickField::diffuse(
+                    self.lattice.lattice(),
+                    &diffusion,
+                    ticks,
+                )?)
+            }
+            (Diffusion::Exact, _) => Field::Cached(None),
+            _ => Field::PerPlan,
+        })
+    }
+
+    /// How the field follows a change whose lattice part was `method`.
+    fn field_method(&self, method: Method) -> Method {
+        match self.field {
+            Field::Ticks(_) => method,
+            _ => Method::Deferred,
+        }
+    }
+
+    /// The options planned with.
+    pub fn options(&self) -> &PlanOptions {
+        &self.options
+    }
+
+    /// The goal.
+    pub fn goal(&self) -> Point {
+        self.goal
+    }
+
+    /// The current map, row-major.
+    pub fn cells(&self) -> &[u8] {
+        self.lattice.grid()
+    }
+
+    /// Columns and rows.
+    pub fn shape(&self) -> (usize, usize) {
+        self.lattice.shape()
+    }
+
+    /// The lattice after phases 1 and 2, with the goal and no start.
+    pub fn lattice(&self) -> &Lattice {
+        self.lattice.lattice()
+    }
+
+    /// What the last change and plan did.
+    pub fn last_update(&self) -> &Update {
+        &self.last_update
+    }
+
+    /// Bytes of the map, the lattice and the field the planner keeps.
+    pub fn bytes(&self) -> usize {
+        let field = match &self.field {
+            Field::Ticks(ticks) => ticks.bytes(),
+            Field::Cached(Some(field)) => field.values().len() * 8,
+            _ => 0,
+        };
+        self.lattice.bytes() + field
+    }
+
+    /// The goal distance of the lattice without a start: the kept field (exact
+    /// diffusion), else diffused now (literal diffusion then spreads over every
+    /// reachable cell).
+    ///
+    /// # Errors
+    /// None in practice (the lattice always has its goal).
+    pub fn goal_distance(&mut self) -> Result<DistanceField, Error> {
+        match &mut self.field {
+            Field::Ticks(ticks) => Ok(ticks.field().clone()),
+            Field::Cached(cached) => {
+                let options = self.options.diffusion_options(None)?;
+                let lattice = self.lattice.lattice();
+                let field = cached.get_or_insert(diffuse_goal_distance(lattice, &options)?);
+                Ok(field.clone())
+            }
+            Field::PerPlan => {
+                let options = self.options.diffusion_options(None)?;
+                diffuse_goal_distance(self.lattice.lattice(), &options)
+            }
+        }
+    }
+
+    /// Sets the map cells `cells` (`(x, y)`) to `value` (0 free, 1 wall, 2 obstacle)
+    /// and repairs the lattice and the field.
+    ///
+    /// # Errors
+    /// [`Error::Parameter`] for a cell outside the map, [`Error::BadCellValue`] for a
+    /// value other than 0, 1 or 2, [`Error::Blocked`] when the goal would be blocked;
+    /// the planner is unchanged then.
+    pub fn set_cells(&mut self, cells: &[Point], value: u8) -> Result<&Update, Error> {
+        let (width, height) = self.shape();
+        let mut changes = Vec::with_capacity(cells.len());
+        for &(x, y) in cells {
+            if x >= width || y >= height {
+                return Err(Error::Parameter(format!(
+                    "cell ({x}, {y}) is outside the {width} x {height} map"
+                )));
+            }
+            if value > 2 {
+                return Err(Error::BadCellValue {
+                    x,
+                    y,
+                    value: i64::from(value),
+                });
+            }
+            changes.push((y * width + x, value));
+        }
+        self.change(&changes, Change::SetCells)
+    }
+
+    /// Replaces the map by `cells` (row-major, the same shape): only the cells that
+    /// differ are applied.
+    ///
+    /// # Errors
+    /// [`Error::ShapeMismatch`] for another number of cells, [`Error::BadCellValue`],
+    /// [`Error::Blocked`] when the goal would be blocked; the planner is unchanged then.
+    pub fn update(&mut self, cells: &[u8]) -> Result<&Update, Error> {
+        let (width, height) = self.shape();
+        check_cells(width, height, cells, 2)?;
+        let changes: Vec<(usize, u8)> = cells
+            .iter()
+            .zip(self.lattice.grid())
+            .enumerate()
+            .filter(|(_, (new, old))| new != old)
+            .map(|(index, (&new, _))| (index, new))
+            .collect();
+        self.change(&changes, Change::Grid)
+    }
+
+    /// Moves the goal to `goal`: the lattice is repaired around both cells and the
+    /// field diffused anew.
+    ///
+    /// # Errors
+    /// Those of [`Grid::check_endpoint`] for the goal; the planner is unchanged then.
+    pub fn set_goal(&mut self, goal: Point) -> Result<&Update, Error> {
+        let clock = Instant::now();
+        self.check_free(Endpoint::Goal, goal)?;
+        let pins = Pins {
+            start: None,
+            goal: Some(goal),
+        };
+        let repair = self.lattice.apply(&[], pins);
+        self.goal = goal;
+        let field_clock = Instant::now();
+        self.field = self.new_field()?;
+        let mut update = self.lattice_update(
+            &repair,
+            Change::Goal,
+            usize::from(repair != LatticeRepair::default()) * 2,
+        );
+        update.diffuse = PhaseUpdate {
+            method: self.field_method(Method::Whole),
+            cells: self.shape().0 * self.shape().1,
+            seconds: field_clock.elapsed().as_secs_f64(),
+        };
+        update.seconds = clock.elapsed().as_secs_f64();
+        self.last_update = update;
+        Ok(&self.last_update)
+    }
+
+    /// `point` if it is a free cell of the map.
+    fn check_free(&self, endpoint: Endpoint, (x, y): Point) -> Result<Point, Error> {
+        let (width, height) = self.shape();
+        if x >= width || y >= height {
+            return Err(Error::OutOfBounds {
+                endpoint,
+                x: x as i128,
+                y: y as i128,
+                width,
+                height,
+            });
+        }
+        let state = match self.lattice.grid()[y * width + x] {
+            0 => return Ok((x, y)),
+            1 => CellState::Wall,
+            _ => CellState::Obstacle,
+        };
+        Err(Error::Blocked {
+            endpoint,
+            x,
+            y,
+            state,
+        })
+    }
+
+    /// Applies checked `changes` (row-major index, value).
+    fn change(&mut self, changes: &[(usize, u8)], change: Change) -> Result<&Update, Error> {
+        let clock = Instant::now();
+        let (width, _) = self.shape();
+        let goal = self.goal.1 * width + self.goal.0;
+        if let Some(&(_, value)) = changes.iter().rev().find(|&&(index, _)| index == goal) {
+            if value != 0 {
+                return Err(Error::Blocked {
+                    endpoint: Endpoint::Goal,
+                    x: self.goal.0,
+                    y: self.goal.1,
+                    state: if value == 1 {
+                        CellState::Wall
+                    } else {
+                        CellState::Obstacle
+                    },
+                });
+            }
+        }
+        let before = self.lattice.grid();
+        let changed = changes
+            .iter()
+            .filter(|&&(index, value)| before[index] != value)
+            .map(|&(index, _)| index)
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
+        let pins = Pins::of(self.lattice.lattice());
+        let repair = self.lattice.apply(changes, pins);
+        let mut update = self.lattice_update(&repair, change, changed);
+        let field_clock = Instant::now();
+        match &mut self.field {
+            Field::Ticks(ticks) => {
+                if !(repair.blocked.is_empty() && repair.opened.is_empty()) {
+                    let traversable = self.lattice.traversable();
+                    let done =
+                        ticks.repair(traversable, self.goal, &repair.blocked, &repair.opened);
+                    update.raised = done.raised;
+                    update.lowered = done.lowered;
+                    update.diffuse = PhaseUpdate {
+                        method: Method::Local,
+                        cells: done.raised + done.lowered,
+                        seconds: field_clock.elapsed().as_secs_f64(),
+                    };
+                }
+            }
+            Field::Cached(cached) => {
+                if !(repair.blocked.is_empty() && repair.opened.is_empty()) {
+                    *cached = None;
+                    update.diffuse.method = Method::Deferred;
+                }
+            }
+            Field::PerPlan => update.diffuse.method = Method::Deferred,
+        }
+        update.seconds = clock.elapsed().as_secs_f64();
+        self.last_update = update;
+        Ok(&self.last_update)
+    }
+
+    /// The record of a change whose lattice repair was `repair`.
+    fn lattice_update(
+        &self,
+        repair: &LatticeRepair,
+        change: Change,
+        cells_changed: usize,
+    ) -> Update {
+        let method = |cells: usize| match (repair.whole, cells) {
+            (true, _) => Method::Whole,
+            (false, 0) => Method::Unchanged,
+            (false, _) => Method::Local,
+        };
+        Update {
+            change,
+            cells_changed,
+            enlarge: PhaseUpdate {
+                method: method(repair.enlarge.0),
+                cells: repair.enlarge.0,
+                seconds: repair.enlarge.1,
+            },
+            shade: PhaseUpdate {
+                method: if repair.whole {
+                    Method::Whole
+                } else {
+                    method(repair.shade.0)
+                },
+                cells: repair.shade.0,
+                seconds: repair.shade.1,
+            },
+            ..Update::default()
+        }
+    }
+
+    /// The plan from `start` on the current map: that of [`plan`] with the planner's
+    /// goal and options.
+    ///
+    /// # Errors
+    /// Those of [`Grid::check_endpoint`] for the start.
+    pub fn plan(&mut self, start: Point) -> Result<Plan, Error> {
+        let clock = Instant::now();
+        let (result, source, reason) = self.plan_from(start)?;
+        let reason = if result.shading_dropped {
+            "the shading cut the goal off: the field of the enlarged lattice"
+        } else {
+            reason
+        };
+        self.last_update.plan = PlanUpdate {
+            source,
+            reason,
+            seconds: clock.elapsed().as_secs_f64(),
+        };
+        Ok(result)
+    }
+
+    fn plan_from(&mut self, start: Point) -> Result<(Plan, PlanSource, &'static str), Error> {
+        self.check_free(Endpoint::Start, start)?;
+        if !self.lattice.traversable().get(start.0, start.1) {
+            let grid = Grid::new(self.shape().0, self.shape().1, self.lattice.grid())?
+                .with_cell_size(self.cell_size)?;
+            let whole = plan(&grid, start, self.goal, &self.options)?;
+            let reason = "the start lies on a cell the goal-only lattice blocks";
+            return Ok((whole, PlanSource::Whole, reason));
+        }
+        let diffusion = self.options.diffusion_options(Some(start))?;
+        let (source, reason, field) = match &mut self.field {
+            Field::Ticks(ticks) => (PlanSource::Kept, "", Some(ticks.field().clone())),
+            Field::Cached(cached) => {
+                let (source, reason) = match cached {
+                    Some(_) => (PlanSource::Kept, ""),
+                    None => (
+                        PlanSource::Diffused,
+                        "costs without a wave clock: diffused once per change",
+                    ),
+                };
+                let lattice = self.lattice.lattice();
+                let options = self.options.diffusion_options(None)?;
+                let field = match cached {
+                    Some(field) => field.clone(),
+                    None => cached
+                        .insert(diffuse_goal_distance(lattice, &options)?)
+                        .clone(),
+                };
+                (source, reason, Some(field))
+            }
+            Field::PerPlan => (
+                PlanSource::Diffused,
+                "the literal and stop-at-start diffusions stop at the start",
+                None,
+            ),
+        };
+        let with_start = |lattice: &Lattice| {
+            let mut lattice = lattice.clone();
+            lattice.set_start(start);
+            lattice
+        };
+        let [(enlarge_steps, enlarged_cells), (shade_steps, shaded_cells)] = self.lattice.counts();
+        let preprocessed = Preprocessed {
+            variant: self.options.variant,
+            lattice: with_start(self.lattice.lattice()),
+            stats: PhaseStats {
+                enlarge_steps,
+                enlarged_cells,
+                shade_steps,
+                shaded_cells,
+                ..PhaseStats::default()
+            },
+            timings: PhaseTimings::default(),
+        };
+        let dynamic = &self.lattice;
+        let unshaded = || {
+            self.options
+                .variant
+                .shades()
+                .then(|| with_start(&dynamic.enlarged()))
+        };
+        let result = finish_plan(
+            preprocessed,
+            unshaded,
+            field,
+            &diffusion,
+            (start, self.cell_size),
+        )?;
+        Ok((result, source, reason))
+    }
+
+    /// The route from `start` and its metrics, as [`Planner::plan`] gives them, without
+    /// copying the field and the lattice when the kept field serves.
+    ///
+    /// # Errors
+    /// Those of [`Planner::plan`].
+    pub fn route(&mut self, start: Point) -> Result<RoutePlan, Error> {
+        let clock = Instant::now();
+        self.check_free(Endpoint::Start, start)?;
+        let shaded_cells = self.lattice.counts()[1].1;
+        if let Field::Ticks(ticks) = &self.field {
+            let open = self.lattice.traversable().get(start.0, start.1);
+            if open && (ticks.reaches(start) || shaded_cells == 0) {
+                let diffusion = self.options.diffusion_options(Some(start))?;
+                let route = self.lattice.with_start(start, |lattice| {
+                    extract_route(lattice, ticks.field(), &diffusion)
+                });
+                let metrics = route
+                    .as_ref()
+                    .map(|route| measure(route, self.costs, self.cell_size));
+                self.last_update.plan = PlanUpdate {
+                    source: PlanSource::Kept,
+                    reason: "",
+                    seconds: clock.elapsed().as_secs_f64(),
+                };
+                return Ok(RoutePlan {
+                    route,
+                    metrics,
+                    shading_dropped: false,
+                });
+            }
+        }
+        let result = self.plan(start)?;
+        Ok(RoutePlan {
+            route: result.route,
+            metrics: result.metrics,
+            shading_dropped: result.shading_dropped,
+        })
+    }
+}
