@@ -10,6 +10,7 @@ use crate::diffusion::{diffuse_goal_distance, DiffusionOptions, DistanceField};
 use crate::direction::Direction;
 use crate::error::Error;
 use crate::lattice::{Lattice, Point};
+use crate::moves::{moves, neighbours};
 
 /// A cell without a goal distance.
 const NONE: u32 = u32::MAX;
@@ -153,7 +154,7 @@ impl TickField {
             }
             // Its neighbours may have come through it, or (corners not cut) moved
             // diagonally past it.
-            for (neighbour, _) in self.neighbours(cell).iter() {
+            for (neighbour, _) in self.neighbours(cell) {
                 let tick = self.ticks[neighbour];
                 if tick != NONE {
                     seeds.push((tick, neighbour));
@@ -167,7 +168,7 @@ impl TickField {
             }
             self.mark(cell);
             unknown.push(cell);
-            for (neighbour, step) in self.neighbours(cell).iter() {
+            for (neighbour, step) in self.neighbours(cell) {
                 if self.ticks[neighbour] == tick + step && !self.marked(neighbour) {
                     queue.push(tick + step, neighbour);
                 }
@@ -179,12 +180,10 @@ impl TickField {
     /// Whether `cell`, at `tick`, has a known, unmarked neighbour it is reached from at
     /// that tick by a move the lattice allows.
     fn has_parent(&self, traversable: &BitPlane, cell: usize, tick: u32) -> bool {
-        self.moves(traversable, cell)
-            .iter()
-            .any(|(neighbour, step)| {
-                let there = self.ticks[neighbour];
-                there != NONE && there + step == tick && !self.marked(neighbour)
-            })
+        self.moves(traversable, cell).any(|(neighbour, step)| {
+            let there = self.ticks[neighbour];
+            there != NONE && there + step == tick && !self.marked(neighbour)
+        })
     }
 
     /// The lower wave: each unknown or newly traversable cell takes its best known
@@ -200,7 +199,6 @@ impl TickField {
             }
             let best = self
                 .moves(traversable, cell)
-                .iter()
                 .filter(|&(neighbour, _)| self.ticks[neighbour] != NONE)
                 .map(|(neighbour, step)| self.ticks[neighbour] + step)
                 .min();
@@ -212,7 +210,7 @@ impl TickField {
             // A cell turned traversable opens the diagonal moves past it: its known
             // neighbours spread again.
             for &cell in opened {
-                for (neighbour, _) in self.neighbours(cell).iter() {
+                for (neighbour, _) in self.neighbours(cell) {
                     let tick = self.ticks[neighbour];
                     if tick != NONE {
                         seeds.push((tick, neighbour));
@@ -231,7 +229,7 @@ impl TickField {
             if self.ticks[cell] != tick {
                 continue;
             }
-            for (neighbour, step) in self.moves(traversable, cell).iter() {
+            for (neighbour, step) in self.moves(traversable, cell) {
                 let candidate = tick + step;
                 if candidate < self.ticks[neighbour] {
                     if self.ticks[neighbour] != NONE && !self.marked(neighbour) {
@@ -248,51 +246,16 @@ impl TickField {
 
     /// The neighbours of `cell` inside the lattice, with the ticks of the move there.
     #[inline]
-    fn neighbours(&self, cell: usize) -> Moves {
-        self.moves_where(cell, |_, _| true)
+    fn neighbours(&self, cell: usize) -> impl Iterator<Item = (usize, u32)> {
+        let steps = self.steps;
+        neighbours((self.width, self.height), cell).with(move |dir| ticks_of(steps, dir))
     }
 
-    /// The moves from `cell` the lattice allows, with their ticks: to a traversable
-    /// neighbour, and (corners not cut) diagonally only between two traversable
-    /// orthogonal cells (docs/model.md §4).
+    /// The moves from `cell` the lattice allows, with their ticks.
     #[inline]
-    fn moves(&self, traversable: &BitPlane, cell: usize) -> Moves {
-        let corner_cutting = self.corner_cutting;
-        self.moves_where(cell, |(x, y), dir| {
-            let open = |(dx, dy): (isize, isize)| {
-                let (Some(nx), Some(ny)) = (x.checked_add_signed(dx), y.checked_add_signed(dy))
-                else {
-                    return false;
-                };
-                nx < traversable.width() && ny < traversable.height() && traversable.get(nx, ny)
-            };
-            let (dx, dy) = dir.offset();
-            open((dx, dy))
-                && (corner_cutting || !dir.is_diagonal() || open((dx, 0)) && open((0, dy)))
-        })
-    }
-
-    /// The neighbours of `cell` inside the lattice for which `keep(cell's point, dir)`.
-    #[inline]
-    fn moves_where(&self, cell: usize, keep: impl Fn(Point, Direction) -> bool) -> Moves {
-        let (x, y) = (cell % self.width, cell / self.width);
-        let mut moves = Moves::default();
-        for dir in Direction::RING {
-            let (dx, dy) = dir.offset();
-            let (Some(nx), Some(ny)) = (x.checked_add_signed(dx), y.checked_add_signed(dy)) else {
-                continue;
-            };
-            if nx < self.width && ny < self.height && keep((x, y), dir) {
-                let step = if dir.is_diagonal() {
-                    self.steps.1
-                } else {
-                    self.steps.0
-                };
-                moves.cells[moves.len] = (ny * self.width + nx, step);
-                moves.len += 1;
-            }
-        }
-        moves
+    fn moves(&self, traversable: &BitPlane, cell: usize) -> impl Iterator<Item = (usize, u32)> {
+        let steps = self.steps;
+        moves(traversable, cell, self.corner_cutting).with(move |dir| ticks_of(steps, dir))
     }
 
     #[inline]
@@ -340,15 +303,12 @@ fn count(counts: &mut Vec<u32>, tick: u32, change: i32) {
     counts[tick] = counts[tick].wrapping_add_signed(change);
 }
 
-/// Up to eight moves from a cell: the neighbour and the move's ticks.
-#[derive(Default)]
-struct Moves {
-    cells: [(usize, u32); 8],
-    len: usize,
-}
-
-impl Moves {
-    fn iter(&self) -> impl Iterator<Item = (usize, u32)> + '_ {
-        self.cells[..self.len].iter().copied()
+/// The ticks of a move in `dir` with steps of `(lateral, diagonal)` ticks.
+#[inline]
+fn ticks_of((lateral, diagonal): (u32, u32), dir: Direction) -> u32 {
+    if dir.is_diagonal() {
+        diagonal
+    } else {
+        lateral
     }
 }

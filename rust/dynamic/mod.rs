@@ -16,6 +16,7 @@
 //! lattice around it (the whole plan is made), and dropping the shading needs the
 //! field of the enlarged lattice (docs/model.md §3). [`update::Update::plan`] says which.
 
+mod changes;
 mod enlarge;
 mod field;
 pub(crate) mod lattice;
@@ -26,18 +27,18 @@ pub mod update;
 pub(crate) mod window;
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 use crate::costs::Costs;
 use crate::diffusion::{diffuse_goal_distance, tick_ratio, DistanceField};
 use crate::error::{Endpoint, Error};
 use crate::grid::Grid;
-use crate::lattice::{check_cells, Lattice, Point};
+use crate::lattice::{Lattice, Point};
 use crate::metrics::{measure, Metrics};
 use crate::options::{Diffusion, PlanOptions};
 use crate::planner::{finish_plan, plan, PhaseStats, PhaseTimings, Plan, Preprocessed};
 use crate::route::{extract_route, Route};
-use crate::state::CellState;
+pub(crate) use changes::{check_goal_stays_free, checked_changes, differences, free_cell};
 use field::TickField;
 use lattice::{DynamicLattice, LatticeRepair};
 use std::time::Instant;
@@ -237,23 +238,7 @@ impl Planner {
     /// value other than 0, 1 or 2, [`Error::Blocked`] when the goal would be blocked;
     /// the planner is unchanged then.
     pub fn set_cells(&mut self, cells: &[Point], value: u8) -> Result<&Update, Error> {
-        let (width, height) = self.shape();
-        let mut changes = Vec::with_capacity(cells.len());
-        for &(x, y) in cells {
-            if x >= width || y >= height {
-                return Err(Error::Parameter(format!(
-                    "cell ({x}, {y}) is outside the {width} x {height} map"
-                )));
-            }
-            if value > 2 {
-                return Err(Error::BadCellValue {
-                    x,
-                    y,
-                    value: i64::from(value),
-                });
-            }
-            changes.push((y * width + x, value));
-        }
+        let changes = checked_changes(cells, value, self.shape())?;
         self.change(&changes, Change::SetCells)
     }
 
@@ -264,15 +249,7 @@ impl Planner {
     /// [`Error::ShapeMismatch`] for another number of cells, [`Error::BadCellValue`],
     /// [`Error::Blocked`] when the goal would be blocked; the planner is unchanged then.
     pub fn update(&mut self, cells: &[u8]) -> Result<&Update, Error> {
-        let (width, height) = self.shape();
-        check_cells(width, height, cells, 2)?;
-        let changes: Vec<(usize, u8)> = cells
-            .iter()
-            .zip(self.lattice.grid())
-            .enumerate()
-            .filter(|(_, (new, old))| new != old)
-            .map(|(index, (&new, _))| (index, new))
-            .collect();
+        let changes = differences(self.lattice.grid(), self.shape(), cells)?;
         self.change(&changes, Change::Grid)
     }
 
@@ -308,49 +285,14 @@ impl Planner {
     }
 
     /// `point` if it is a free cell of the map.
-    fn check_free(&self, endpoint: Endpoint, (x, y): Point) -> Result<Point, Error> {
-        let (width, height) = self.shape();
-        if x >= width || y >= height {
-            return Err(Error::OutOfBounds {
-                endpoint,
-                x: x as i128,
-                y: y as i128,
-                width,
-                height,
-            });
-        }
-        let state = match self.lattice.grid()[y * width + x] {
-            0 => return Ok((x, y)),
-            1 => CellState::Wall,
-            _ => CellState::Obstacle,
-        };
-        Err(Error::Blocked {
-            endpoint,
-            x,
-            y,
-            state,
-        })
+    fn check_free(&self, endpoint: Endpoint, point: Point) -> Result<Point, Error> {
+        free_cell(self.lattice.grid(), self.shape(), endpoint, point)
     }
 
     /// Applies checked `changes` (row-major index, value).
     fn change(&mut self, changes: &[(usize, u8)], change: Change) -> Result<&Update, Error> {
         let clock = Instant::now();
-        let (width, _) = self.shape();
-        let goal = self.goal.1 * width + self.goal.0;
-        if let Some(&(_, value)) = changes.iter().rev().find(|&&(index, _)| index == goal) {
-            if value != 0 {
-                return Err(Error::Blocked {
-                    endpoint: Endpoint::Goal,
-                    x: self.goal.0,
-                    y: self.goal.1,
-                    state: if value == 1 {
-                        CellState::Wall
-                    } else {
-                        CellState::Obstacle
-                    },
-                });
-            }
-        }
+        check_goal_stays_free(changes, self.goal, self.shape().0)?;
         let before = self.lattice.grid();
         let changed = changes
             .iter()

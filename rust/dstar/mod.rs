@@ -1,0 +1,206 @@
+//! D* Lite (Koenig and Likhachev, 2002) on the model's lattice: the incremental search
+//! a robot on a changing map would reach for, as the baseline of the dynamic planner.
+//! It searches the lattice of the variant after phases 1 and 2 (with the start and the
+//! goal written in before them, docs/model.md §1), with the same costs and corner rule,
+//! from the goal towards the robot, and repairs its search when cells change or the
+//! robot moves. Its routes are optimal: their costs equal the CA field's GD(start).
+
+mod search;
+#[cfg(test)]
+mod tests;
+
+use crate::costs::Costs;
+use crate::dynamic::lattice::DynamicLattice;
+use crate::dynamic::window::Pins;
+use crate::dynamic::{check_goal_stays_free, checked_changes, differences, free_cell};
+use crate::error::{Endpoint, Error};
+use crate::grid::Grid;
+use crate::lattice::{Lattice, Point};
+use crate::metrics::{measure, Metrics};
+use crate::options::PlanOptions;
+use crate::route::Route;
+use search::Search;
+use std::time::Instant;
+
+/// A route of D* Lite.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DStarRoute {
+    /// The route, start first, or `None` when the goal cannot be reached.
+    pub route: Option<Route>,
+    /// Its metrics.
+    pub metrics: Option<Metrics>,
+    /// The shading cut the goal off, so the route was searched on the lattice of phase
+    /// 1 (docs/model.md §3), from scratch.
+    pub shading_dropped: bool,
+    /// Cells the search expanded for this route.
+    pub expanded: usize,
+    /// Seconds of the lattice repair and of the search.
+    pub seconds: (f64, f64),
+}
+
+/// D* Lite towards one goal on a map that changes.
+pub struct DStarLite {
+    options: PlanOptions,
+    costs: Costs,
+    cell_size: f64,
+    goal: Point,
+    lattice: DynamicLattice,
+    search: Option<Search>,
+    /// Changed cells not yet given to the search.
+    pending: Vec<usize>,
+}
+
+impl DStarLite {
+    /// D* Lite on `grid` towards `goal` with the lattice, costs and corner rule of
+    /// `options` (its diffusion mode does not apply). The search starts at the first
+    /// route.
+    ///
+    /// # Errors
+    /// [`Error::Parameter`] for a bad option; those of [`Grid::check_endpoint`] for the
+    /// goal.
+    pub fn new(grid: &Grid<'_>, goal: Point, options: &PlanOptions) -> Result<DStarLite, Error> {
+        let costs = options.costs()?;
+        grid.check_endpoint(Endpoint::Goal, goal)?;
+        let map = (grid.width(), grid.height(), grid.cells().to_vec());
+        let pins = Pins {
+            start: None,
+            goal: Some(goal),
+        };
+        Ok(DStarLite {
+            options: *options,
+            costs,
+            cell_size: grid.cell_size(),
+            goal,
+            lattice: DynamicLattice::new(map, options.variant, options.inflate, pins)?,
+            search: None,
+            pending: Vec::new(),
+        })
+    }
+
+    /// The goal.
+    pub fn goal(&self) -> Point {
+        self.goal
+    }
+
+    /// The current map, row-major.
+    pub fn cells(&self) -> &[u8] {
+        self.lattice.grid()
+    }
+
+    /// The lattice searched: phases 1 and 2 with the goal and the last start.
+    pub fn lattice(&self) -> &Lattice {
+        self.lattice.lattice()
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        self.lattice.bytes() + self.search.as_ref().map_or(0, Search::bytes)
+    }
+
+    /// Sets the map cells `cells` to `value`.
+    ///
+    /// # Errors
+    /// Those of [`crate::dynamic::Planner::set_cells`]; D* Lite is unchanged then.
+    pub fn set_cells(&mut self, cells: &[Point], value: u8) -> Result<(), Error> {
+        let (width, height) = self.lattice.shape();
+        let changes = checked_changes(cells, value, (width, height))?;
+        self.change(&changes)
+    }
+
+    /// Replaces the map by `cells`, the same shape.
+    ///
+    /// # Errors
+    /// Those of [`crate::dynamic::Planner::update`]; D* Lite is unchanged then.
+    pub fn update(&mut self, cells: &[u8]) -> Result<(), Error> {
+        let changes = differences(self.lattice.grid(), self.lattice.shape(), cells)?;
+        self.change(&changes)
+    }
+
+    fn change(&mut self, changes: &[(usize, u8)]) -> Result<(), Error> {
+        let (width, _) = self.lattice.shape();
+        check_goal_stays_free(changes, self.goal, width)?;
+        let mut pins = Pins::of(self.lattice.lattice());
+        // A robot's cell turned blocked is no longer pinned; the next route says so.
+        if let Some((x, y)) = pins.start {
+            let index = y * width + x;
+            if let Some(&(_, value)) = changes.iter().rev().find(|&&(cell, _)| cell == index) {
+                if value != 0 {
+                    pins.start = None;
+                }
+            }
+        }
+        let repair = self.lattice.apply(changes, pins);
+        self.pending
+            .extend(repair.blocked.iter().chain(&repair.opened));
+        Ok(())
+    }
+
+    /// The route from `start` (the robot's cell, a free map cell).
+    ///
+    /// # Errors
+    /// Those of [`Grid::check_endpoint`] for the start.
+    pub fn route(&mut self, start: Point) -> Result<DStarRoute, Error> {
+        let clock = Instant::now();
+        free_cell(
+            self.lattice.grid(),
+            self.lattice.shape(),
+            Endpoint::Start,
+            start,
+        )?;
+        let pins = Pins {
+            start: Some(start),
+            goal: Some(self.goal),
+        };
+        let repair = self.lattice.apply(&[], pins);
+        self.pending
+            .extend(repair.blocked.iter().chain(&repair.opened));
+        let repaired = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let traversable = self.lattice.traversable();
+        let shape = self.lattice.shape();
+        let search = match &mut self.search {
+            Some(search) => {
+                search.move_start(start);
+                search.changed(traversable, &self.pending);
+                search
+            }
+            None => self.search.insert(Search::new(
+                shape,
+                (self.costs, self.options.corner_cutting),
+                start,
+                self.goal,
+            )),
+        };
+        self.pending.clear();
+        search.compute(traversable);
+        let mut expanded = search.expanded;
+        let mut cells = search.route(traversable);
+        let mut shading_dropped = false;
+        let shaded = self.lattice.counts()[1].1;
+        if cells.is_none() && shaded > 0 {
+            // As the CA planner does: on the lattice of phase 1, when it reaches the goal.
+            let enlarged = self.lattice.enlarged().traversable();
+            let mut fallback = Search::new(
+                shape,
+                (self.costs, self.options.corner_cutting),
+                start,
+                self.goal,
+            );
+            fallback.compute(&enlarged);
+            expanded += fallback.expanded;
+            cells = fallback.route(&enlarged);
+            shading_dropped = cells.is_some();
+        }
+        let route = cells.map(|cells| Route { cells });
+        let metrics = route
+            .as_ref()
+            .map(|route| measure(route, self.costs, self.cell_size));
+        Ok(DStarRoute {
+            route,
+            metrics,
+            shading_dropped,
+            expanded,
+            seconds: (repaired, clock.elapsed().as_secs_f64()),
+        })
+    }
+}
