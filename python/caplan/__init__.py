@@ -24,6 +24,7 @@ from caplan.api import (
     preprocess,
     trace,
 )
+from caplan.dynamic import DStarLite, Planner, RouteResult
 from caplan.errors import CaplanError, EndpointError, InvalidMapError, ParameterError
 from caplan.io import MapData, load_map
 
@@ -32,6 +33,7 @@ __all__ = [
     "VARIANTS",
     "VARIANT_TABLE",
     "CaplanError",
+    "DStarLite",
     "EndpointError",
     "InvalidMapError",
     "MapData",
@@ -39,6 +41,8 @@ __all__ = [
     "ParameterError",
     "PlanOptions",
     "PlanResult",
+    "Planner",
+    "RouteResult",
     "Trace",
     "__version__",
     "astar",

@@ -4,11 +4,13 @@ from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Self, disjoint_base
 
 __all__ = [
     "CaplanError",
     "Contact",
     "Controller",
+    "DStarLite",
     "EndpointError",
     "Fix",
     "InvalidMapError",
@@ -18,8 +20,10 @@ __all__ = [
     "ParameterError",
     "PlanOptions",
     "PlanResult",
+    "Planner",
     "Robot",
     "RoutePlan",
+    "RouteResult",
     "Run",
     "SimulationOptions",
     "Summary",
@@ -103,6 +107,58 @@ class PlanResult:
 def plan(
     grid: _Grid, start: _Point, goal: _Point, options: PlanOptions, cell_size: float | None = None
 ) -> PlanResult: ...
+
+@final
+class RouteResult:
+    start: _Point
+    found: bool
+    route: npt.NDArray[np.int32] | None
+    metrics: Metrics | None
+    shading_dropped: bool
+    def to_dict(self) -> dict[str, Any]: ...
+
+@disjoint_base
+class Planner:
+    def __new__(
+        cls, grid: _Grid, goal: _Point, options: PlanOptions, cell_size: float | None = None
+    ) -> Self: ...
+    def plan(self, start: _Point) -> PlanResult: ...
+    def route(self, start: _Point) -> RouteResult: ...
+    def set_cells(self, cells: npt.NDArray[np.int64], value: int) -> None: ...
+    def update(self, grid: _Grid) -> None: ...
+    goal: _Point
+    @property
+    def options(self) -> PlanOptions: ...
+    @property
+    def grid(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def lattice(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def goal_distance(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def last_update(self) -> dict[str, Any]: ...
+    @property
+    def nbytes(self) -> int: ...
+
+@disjoint_base
+class DStarLite:
+    def __new__(
+        cls, grid: _Grid, goal: _Point, options: PlanOptions, cell_size: float | None = None
+    ) -> Self: ...
+    def route(self, start: _Point) -> RouteResult: ...
+    def set_cells(self, cells: npt.NDArray[np.int64], value: int) -> None: ...
+    def update(self, grid: _Grid) -> None: ...
+    @property
+    def goal(self) -> _Point: ...
+    @property
+    def grid(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def lattice(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def last_update(self) -> dict[str, Any]: ...
+    @property
+    def nbytes(self) -> int: ...
+
 def trace(
     grid: _Grid,
     start: _Point,

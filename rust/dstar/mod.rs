@@ -92,6 +92,11 @@ impl DStarLite {
         self.lattice.lattice()
     }
 
+    /// The codes of that lattice (docs/model.md §1), row-major.
+    pub fn codes(&self) -> &[u8] {
+        self.lattice.codes()
+    }
+
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         self.lattice.bytes() + self.search.as_ref().map_or(0, Search::bytes)

@@ -19,9 +19,7 @@ pub(crate) fn checked_changes(
     let mut changes = Vec::with_capacity(cells.len());
     for &(x, y) in cells {
         if x >= width || y >= height {
-            return Err(Error::Parameter(format!(
-                "cell ({x}, {y}) is outside the {width} x {height} map"
-            )));
+            return Err(outside(x as i128, y as i128, (width, height)));
         }
         if value > 2 {
             return Err(Error::BadCellValue {
@@ -33,6 +31,13 @@ pub(crate) fn checked_changes(
         changes.push((y * width + x, value));
     }
     Ok(changes)
+}
+
+/// The error of a cell `(x, y)` outside a map of `(width, height)` cells.
+pub(crate) fn outside(x: i128, y: i128, (width, height): (usize, usize)) -> Error {
+    Error::Parameter(format!(
+        "cell ({x}, {y}) is outside the {width} x {height} map"
+    ))
 }
 
 /// The cells where `cells` differs from `grid`, a map of `shape`.

@@ -35,6 +35,8 @@ pub(crate) struct DynamicLattice {
     height: usize,
     grid: Vec<u8>,
     lattice: Lattice,
+    /// The codes of `lattice` (docs/model.md §1), kept with it: results copy them.
+    codes: Vec<u8>,
     traversable: BitPlane,
     enlarged_at: StepCounts,
     shaded_at: StepCounts,
@@ -79,6 +81,7 @@ impl DynamicLattice {
             height,
             grid,
             lattice: Lattice::new(width, height),
+            codes: Vec::new(),
             traversable: BitPlane::new(width, height),
             enlarged_at: StepCounts::default(),
             shaded_at: StepCounts::default(),
@@ -101,6 +104,11 @@ impl DynamicLattice {
         let result = visit(&self.lattice);
         pins.write(&mut self.lattice);
         result
+    }
+
+    /// The codes of the lattice, row-major (docs/model.md §1).
+    pub(crate) fn codes(&self) -> &[u8] {
+        &self.codes
     }
 
     /// Its traversable cells.
@@ -133,7 +141,7 @@ impl DynamicLattice {
     /// Bytes held.
     pub(crate) fn bytes(&self) -> usize {
         let plane = self.traversable.words().len() * 8;
-        self.grid.capacity() + 6 * plane
+        self.grid.capacity() + self.codes.capacity() + 6 * plane
     }
 
     /// Test support: every change repaired in its windows, however large.
@@ -167,6 +175,7 @@ impl DynamicLattice {
                 Stage::Map | Stage::Enlarged => {}
             });
         self.traversable = lattice.traversable();
+        self.codes = lattice.codes();
         self.lattice = lattice;
         self.enlarged_at = StepCounts::of(&enlarged);
         self.shaded_at = StepCounts::of(&shaded);
@@ -307,10 +316,17 @@ impl DynamicLattice {
     }
 
     /// Records in `repair` the cells of `windows` whose traversability changed, and
-    /// keeps the traversable plane.
+    /// keeps the traversable plane and the codes.
     fn flips(&mut self, windows: &[Window], repair: &mut LatticeRepair) {
         let words_per_row = self.traversable.words_per_row();
         for window in windows {
+            if !repair.whole {
+                for y in window.y0..window.y1 {
+                    for x in window.x0..window.x1 {
+                        self.codes[y * self.width + x] = self.lattice.state(x, y).code();
+                    }
+                }
+            }
             for y in window.y0..window.y1 {
                 let start = y * words_per_row;
                 for column in (window.x0..window.x1).step_by(64) {

@@ -38,7 +38,8 @@ use crate::metrics::{measure, Metrics};
 use crate::options::{Diffusion, PlanOptions};
 use crate::planner::{finish_plan, plan, PhaseStats, PhaseTimings, Plan, Preprocessed};
 use crate::route::{extract_route, Route};
-pub(crate) use changes::{check_goal_stays_free, checked_changes, differences, free_cell};
+use crate::state::CellState;
+pub(crate) use changes::{check_goal_stays_free, checked_changes, differences, free_cell, outside};
 use field::TickField;
 use lattice::{DynamicLattice, LatticeRepair};
 use std::time::Instant;
@@ -57,7 +58,7 @@ enum Field {
 
 /// A route alone, without the field and lattice a [`Plan`] copies.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RoutePlan {
+pub struct RouteResult {
     /// The route, or `None` when the start has no goal distance.
     pub route: Option<Route>,
     /// Its metrics.
@@ -191,6 +192,31 @@ impl Planner {
     /// The lattice after phases 1 and 2, with the goal and no start.
     pub fn lattice(&self) -> &Lattice {
         self.lattice.lattice()
+    }
+
+    /// The codes of the lattice (docs/model.md §1), row-major.
+    pub fn codes(&self) -> &[u8] {
+        self.lattice.codes()
+    }
+
+    /// The codes of the lattice of `result`, the plan this planner made last: copied
+    /// from the kept codes when it planned on the kept lattice.
+    pub fn plan_codes(&self, result: &Plan) -> Vec<u8> {
+        let kept = self.last_update.plan.source != PlanSource::Whole && !result.shading_dropped;
+        // The goal's code wins where the two coincide, as in `Lattice::codes`.
+        match result
+            .lattice
+            .start()
+            .filter(|&start| kept && start != self.goal)
+        {
+            Some((x, y)) => {
+                let mut codes = self.lattice.codes().to_vec();
+                codes[y * self.shape().0 + x] = CellState::Start.code();
+                codes
+            }
+            None if kept => self.lattice.codes().to_vec(),
+            None => result.lattice.codes(),
+        }
     }
 
     /// What the last change and plan did.
@@ -462,7 +488,7 @@ impl Planner {
     ///
     /// # Errors
     /// Those of [`Planner::plan`].
-    pub fn route(&mut self, start: Point) -> Result<RoutePlan, Error> {
+    pub fn route(&mut self, start: Point) -> Result<RouteResult, Error> {
         let clock = Instant::now();
         self.check_free(Endpoint::Start, start)?;
         let shaded_cells = self.lattice.counts()[1].1;
@@ -481,7 +507,7 @@ impl Planner {
                     reason: "",
                     seconds: clock.elapsed().as_secs_f64(),
                 };
-                return Ok(RoutePlan {
+                return Ok(RouteResult {
                     route,
                     metrics,
                     shading_dropped: false,
@@ -489,7 +515,7 @@ impl Planner {
             }
         }
         let result = self.plan(start)?;
-        Ok(RoutePlan {
+        Ok(RouteResult {
             route: result.route,
             metrics: result.metrics,
             shading_dropped: result.shading_dropped,

@@ -314,6 +314,8 @@ pub(crate) fn check_sequence(case: &Sequence) -> Result<usize, TestCaseError> {
                     case.options
                 )));
             }
+            prop_assert_eq!(planner.plan_codes(&kept), whole.lattice.codes());
+            prop_assert_eq!(planner.codes(), &planner.lattice().codes()[..]);
             let route = planner.route(start).unwrap();
             prop_assert_eq!(route.route, whole.route);
             prop_assert_eq!(route.metrics, whole.metrics);

@@ -53,6 +53,15 @@ impl<'a> Cells<'a> {
 /// large, is the endpoint's [`Error::OutOfBounds`] (whether the cell is free is the
 /// planner's to say).
 pub fn point(endpoint: Endpoint, value: &Bound<'_, PyAny>, grid: &Grid<'_>) -> PyResult<Point> {
+    point_within(endpoint, value, (grid.width(), grid.height()))
+}
+
+/// [`point`] in a map of `(width, height)` cells.
+pub fn point_within(
+    endpoint: Endpoint,
+    value: &Bound<'_, PyAny>,
+    (width, height): (usize, usize),
+) -> PyResult<Point> {
     let not_a_pair = || {
         PyTypeError::new_err(format!(
             "{endpoint} must be an (x, y) pair of integers, not {value}"
@@ -71,14 +80,14 @@ pub fn point(endpoint: Endpoint, value: &Bound<'_, PyAny>, grid: &Grid<'_>) -> P
     };
     let (x, y) = (coordinate(&x)?, coordinate(&y)?);
     let inside = |value: i128, size: usize| usize::try_from(value).ok().filter(|&v| v < size);
-    match (inside(x, grid.width()), inside(y, grid.height())) {
+    match (inside(x, width), inside(y, height)) {
         (Some(column), Some(row)) => Ok((column, row)),
         _ => Err(Error::OutOfBounds {
             endpoint,
             x,
             y,
-            width: grid.width(),
-            height: grid.height(),
+            width,
+            height,
         }
         .into()),
     }

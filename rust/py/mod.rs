@@ -1,6 +1,7 @@
 //! The compiled module `caplan._core`: thin wrappers over the pure Rust functions.
 
 mod convert;
+mod dynamic;
 mod errors;
 mod navigation;
 mod options;
@@ -14,6 +15,7 @@ fn _core(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add_class::<options::PyPlanOptions>()?;
     plan::register(module)?;
+    dynamic::register(module)?;
     navigation::register(module)?;
     module.add("CaplanError", py.get_type::<errors::CaplanError>())?;
     module.add("InvalidMapError", py.get_type::<errors::InvalidMapError>())?;

@@ -21,11 +21,11 @@ pub(crate) struct PyMetrics {
     /// 1 per lateral and 1.5 per diagonal move, for every variant.
     distance: f64,
     /// Cost under the planner's own K_L / K_D.
-    cost: f64,
+    pub(super) cost: f64,
     /// Euclidean length (1 and sqrt(2) per move) times the cell size.
     length: f64,
     /// Moves.
-    moves: usize,
+    pub(super) moves: usize,
     /// Lateral moves.
     lateral: usize,
     /// Diagonal moves.
@@ -84,7 +84,7 @@ impl PyMetrics {
 
 /// The result of one plan. Points are `(x, y)`; arrays are indexed `[y, x]`.
 #[pyclass(name = "PlanResult", module = "caplan._core", frozen, get_all)]
-pub(crate) struct PyPlanResult {
+pub struct PyPlanResult {
     /// Canonical name of the variant planned with (`"A*"` for the A* search).
     variant: String,
     /// `(x, y)` of the start.
@@ -210,13 +210,24 @@ fn plan_result(
     endpoints: ((usize, usize), (usize, usize)),
     result: planner::Plan,
 ) -> PyResult<PyPlanResult> {
+    let codes = result.lattice.codes();
+    plan_result_with_codes(py, endpoints, result, codes)
+}
+
+/// [`plan_result`] with the codes of the plan's lattice, known already.
+pub(super) fn plan_result_with_codes(
+    py: Python<'_>,
+    endpoints: ((usize, usize), (usize, usize)),
+    result: planner::Plan,
+    codes: Vec<u8>,
+) -> PyResult<PyPlanResult> {
     let shape = (result.lattice.width(), result.lattice.height());
     let outcome = Outcome {
         variant: result.variant.name(),
         endpoints,
         route: result.route.as_ref().map(|route| route.cells.as_slice()),
         metrics: result.metrics,
-        lattice: result.lattice.codes(),
+        lattice: codes,
         field: result.field.into_values(),
         shading_dropped: result.shading_dropped,
     };
