@@ -10,13 +10,16 @@ from __future__ import annotations
 
 import operator
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from caplan import _core
 from caplan.api import PlanOptions, PlanResult, _variant_option, as_grid, as_point, plan_options
 from caplan.errors import InvalidMapError
+
+if TYPE_CHECKING:
+    from typing_extensions import Self
 
 RouteResult = _core.RouteResult
 
@@ -73,10 +76,28 @@ def _options(
     return plan_options(options, **_variant_option(variant), **fields)
 
 
-class _MapChanges:
-    """The changes both classes take, normalised before the core checks them."""
+class _Dynamic:
+    """What both classes take, normalised before the core checks it: the map, the goal
+    and the plan options when made (as :func:`caplan.plan` takes them), and the changes.
+    """
 
     grid: np.ndarray
+
+    def __new__(
+        cls,
+        grid: Any,
+        goal: Sequence[int],
+        variant: str | None = None,
+        *,
+        options: PlanOptions | None = None,
+        cell_size: float | None = None,
+        **fields: Any,
+    ) -> Self:
+        chosen = _options(variant, options, fields)
+        made: Self = super().__new__(  # type: ignore[misc, call-arg]
+            cls, as_grid(grid), as_point("goal", goal), chosen, cell_size
+        )
+        return made
 
     def set_cells(self, cells: Any, value: int) -> None:
         """Set the map cells ``cells`` (an ``(N, 2)`` array of ``(x, y)``) to ``value``.
@@ -112,7 +133,7 @@ class _MapChanges:
         super().update(cells)  # type: ignore[misc]
 
 
-class Planner(_MapChanges, _core.Planner):
+class Planner(_Dynamic, _core.Planner):
     """A planner for one goal on a map that changes.
 
     It keeps the lattice of phases 1 and 2 and the goal distance, and repairs them
@@ -164,19 +185,6 @@ class Planner(_MapChanges, _core.Planner):
     'local'
     """
 
-    def __new__(
-        cls,
-        grid: Any,
-        goal: Sequence[int],
-        variant: str | None = None,
-        *,
-        options: PlanOptions | None = None,
-        cell_size: float | None = None,
-        **fields: Any,
-    ) -> Planner:
-        chosen = _options(variant, options, fields)
-        return super().__new__(cls, as_grid(grid), as_point("goal", goal), chosen, cell_size)
-
     def plan(self, start: Sequence[int]) -> PlanResult:
         """The plan from ``start``, as :func:`caplan.plan` returns it on the current map."""
         return super().plan(as_point("start", start))
@@ -187,7 +195,7 @@ class Planner(_MapChanges, _core.Planner):
         return super().route(as_point("start", start))
 
 
-class DStarLite(_MapChanges, _core.DStarLite):
+class DStarLite(_Dynamic, _core.DStarLite):
     """D* Lite (Koenig and Likhachev, 2002) on the :class:`Planner`'s lattice.
 
     The lattice of the variant after phases 1 and 2 with the start and the goal written
@@ -207,19 +215,6 @@ class DStarLite(_MapChanges, _core.DStarLite):
     ...     search.grid, (1, 6), (18, 6), "PATHP+D").metrics.cost
     True
     """
-
-    def __new__(
-        cls,
-        grid: Any,
-        goal: Sequence[int],
-        variant: str | None = None,
-        *,
-        options: PlanOptions | None = None,
-        cell_size: float | None = None,
-        **fields: Any,
-    ) -> DStarLite:
-        chosen = _options(variant, options, fields)
-        return super().__new__(cls, as_grid(grid), as_point("goal", goal), chosen, cell_size)
 
     def route(self, start: Sequence[int]) -> RouteResult:
         """The route from ``start`` (the robot's cell) and its metrics."""

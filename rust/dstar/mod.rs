@@ -12,27 +12,21 @@ mod tests;
 use crate::costs::Costs;
 use crate::dynamic::lattice::DynamicLattice;
 use crate::dynamic::window::Pins;
-use crate::dynamic::{check_goal_stays_free, checked_changes, differences, free_cell};
+use crate::dynamic::{check_goal_stays_free, checked_changes, differences, free_cell, RouteResult};
 use crate::error::{Endpoint, Error};
 use crate::grid::Grid;
 use crate::lattice::{Lattice, Point};
-use crate::metrics::{measure, Metrics};
+use crate::metrics::measure;
 use crate::options::PlanOptions;
 use crate::route::Route;
 use search::Search;
 use std::time::Instant;
 
-/// A route of D* Lite.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DStarRoute {
-    /// The route, start first, or `None` when the goal cannot be reached.
-    pub route: Option<Route>,
-    /// Its metrics.
-    pub metrics: Option<Metrics>,
-    /// The shading cut the goal off, so the route was searched on the lattice of phase
-    /// 1 (docs/model.md §3), from scratch.
-    pub shading_dropped: bool,
-    /// Cells the search expanded for this route.
+/// What the last route of D* Lite took.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SearchStats {
+    /// Cells the search expanded (those of the search on the lattice of phase 1
+    /// included, when the shading was dropped).
     pub expanded: usize,
     /// Seconds of the lattice repair and of the search.
     pub seconds: (f64, f64),
@@ -48,6 +42,7 @@ pub struct DStarLite {
     search: Option<Search>,
     /// Changed cells not yet given to the search.
     pending: Vec<usize>,
+    last: SearchStats,
 }
 
 impl DStarLite {
@@ -59,21 +54,16 @@ impl DStarLite {
     /// [`Error::Parameter`] for a bad option; those of [`Grid::check_endpoint`] for the
     /// goal.
     pub fn new(grid: &Grid<'_>, goal: Point, options: &PlanOptions) -> Result<DStarLite, Error> {
-        let costs = options.costs()?;
-        grid.check_endpoint(Endpoint::Goal, goal)?;
-        let map = (grid.width(), grid.height(), grid.cells().to_vec());
-        let pins = Pins {
-            start: None,
-            goal: Some(goal),
-        };
+        let lattice = DynamicLattice::towards(grid, goal, options)?;
         Ok(DStarLite {
             options: *options,
-            costs,
+            costs: options.costs()?,
             cell_size: grid.cell_size(),
             goal,
-            lattice: DynamicLattice::new(map, options.variant, options.inflate, pins)?,
+            lattice,
             search: None,
             pending: Vec::new(),
+            last: SearchStats::default(),
         })
     }
 
@@ -90,6 +80,16 @@ impl DStarLite {
     /// The lattice searched: phases 1 and 2 with the goal and the last start.
     pub fn lattice(&self) -> &Lattice {
         self.lattice.lattice()
+    }
+
+    /// What the last route took.
+    pub fn last_search(&self) -> SearchStats {
+        self.last
+    }
+
+    /// Columns and rows.
+    pub fn shape(&self) -> (usize, usize) {
+        self.lattice.shape()
     }
 
     /// The codes of that lattice (docs/model.md §1), row-major.
@@ -144,7 +144,7 @@ impl DStarLite {
     ///
     /// # Errors
     /// Those of [`Grid::check_endpoint`] for the start.
-    pub fn route(&mut self, start: Point) -> Result<DStarRoute, Error> {
+    pub fn route(&mut self, start: Point) -> Result<RouteResult, Error> {
         let clock = Instant::now();
         free_cell(
             self.lattice.grid(),
@@ -200,12 +200,14 @@ impl DStarLite {
         let metrics = route
             .as_ref()
             .map(|route| measure(route, self.costs, self.cell_size));
-        Ok(DStarRoute {
+        self.last = SearchStats {
+            expanded,
+            seconds: (repaired, clock.elapsed().as_secs_f64()),
+        };
+        Ok(RouteResult {
             route,
             metrics,
             shading_dropped,
-            expanded,
-            seconds: (repaired, clock.elapsed().as_secs_f64()),
         })
     }
 }

@@ -10,8 +10,10 @@ use super::window::{
     copy_area, cut_lattice, planes, planes_mut, read_bits, write_bits, Pins, Snapshot, Window,
 };
 use crate::bits::BitPlane;
-use crate::error::Error;
+use crate::error::{Endpoint, Error};
+use crate::grid::Grid;
 use crate::lattice::{check_cells, Lattice, Point};
+use crate::options::PlanOptions;
 use crate::variant::{Stage, Variant};
 use std::time::Instant;
 
@@ -90,6 +92,27 @@ impl DynamicLattice {
         pins.write(&mut made.lattice);
         made.rebuild();
         Ok(made)
+    }
+
+    /// The lattice of `grid` towards `goal` (pinned, no start) with the variant and
+    /// enlargement of `options`.
+    ///
+    /// # Errors
+    /// [`Error::Parameter`] for a bad option, and those of [`Grid::check_endpoint`] for
+    /// the goal.
+    pub(crate) fn towards(
+        grid: &Grid<'_>,
+        goal: Point,
+        options: &PlanOptions,
+    ) -> Result<DynamicLattice, Error> {
+        options.costs()?;
+        grid.check_endpoint(Endpoint::Goal, goal)?;
+        let map = (grid.width(), grid.height(), grid.cells().to_vec());
+        let pins = Pins {
+            start: None,
+            goal: Some(goal),
+        };
+        DynamicLattice::new(map, options.variant, options.inflate, pins)
     }
 
     /// The lattice after phases 1 and 2.

@@ -16,7 +16,7 @@
 //! lattice around it (the whole plan is made), and dropping the shading needs the
 //! field of the enlarged lattice (docs/model.md §3). [`update::Update::plan`] says which.
 
-mod changes;
+pub(crate) mod changes;
 mod enlarge;
 mod field;
 pub(crate) mod lattice;
@@ -39,7 +39,7 @@ use crate::options::{Diffusion, PlanOptions};
 use crate::planner::{finish_plan, plan, PhaseStats, PhaseTimings, Plan, Preprocessed};
 use crate::route::{extract_route, Route};
 use crate::state::CellState;
-pub(crate) use changes::{check_goal_stays_free, checked_changes, differences, free_cell, outside};
+pub(crate) use changes::{check_goal_stays_free, checked_changes, differences, free_cell};
 use field::TickField;
 use lattice::{DynamicLattice, LatticeRepair};
 use std::time::Instant;
@@ -107,14 +107,8 @@ impl Planner {
     /// the goal.
     pub fn new(grid: &Grid<'_>, goal: Point, options: &PlanOptions) -> Result<Planner, Error> {
         let clock = Instant::now();
+        let lattice = DynamicLattice::towards(grid, goal, options)?;
         let costs = options.costs()?;
-        grid.check_endpoint(Endpoint::Goal, goal)?;
-        let map = (grid.width(), grid.height(), grid.cells().to_vec());
-        let pins = Pins {
-            start: None,
-            goal: Some(goal),
-        };
-        let lattice = DynamicLattice::new(map, options.variant, options.inflate, pins)?;
         let mut planner = Planner {
             options: *options,
             costs,

@@ -1,17 +1,18 @@
 //! Bindings of dynamic maps: `Planner` (the lattice and goal distance kept as cells
-//! change) and `DStarLite`, with the `RouteResult` of a route alone. They work with the
-//! GIL released.
+//! change) and `DStarLite`, over `DynamicMap`, the map changes both take, with the
+//! `RouteResult` of a route alone. They work with the GIL released.
 
 use super::convert::{array_2d, point, point_within, points_array, Cells};
 use super::options::PyPlanOptions;
-use super::plan::{plan_result_with_codes, PyMetrics, PyPlanResult};
+use super::plan::{plan_result_with_codes, route_items, PyMetrics, PyPlanResult};
 use crate::dstar::DStarLite;
+use crate::dynamic::changes::outside;
 use crate::dynamic::update::{PhaseUpdate, Update};
-use crate::dynamic::{outside, Planner};
+use crate::dynamic::{Planner, RouteResult};
 use crate::error::{Endpoint, Error};
+use crate::grid::Grid;
 use crate::lattice::Point;
-use crate::metrics::Metrics;
-use crate::route::Route;
+use crate::options::PlanOptions;
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -42,17 +43,7 @@ impl PyRouteResult {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
         dict.set_item("start", [self.start.0, self.start.1])?;
-        dict.set_item("found", self.found())?;
-        let route = match &self.route {
-            Some(route) => Some(route.bind(py).call_method0("tolist")?),
-            None => None,
-        };
-        dict.set_item("route", route)?;
-        let metrics = match &self.metrics {
-            Some(metrics) => Some(metrics.get().to_dict(py)?),
-            None => None,
-        };
-        dict.set_item("metrics", metrics)?;
+        route_items(&dict, &self.route, &self.metrics)?;
         dict.set_item("shading_dropped", self.shading_dropped)?;
         Ok(dict)
     }
@@ -70,20 +61,83 @@ impl PyRouteResult {
     }
 }
 
-/// The Python result of a route.
-fn route_result(
-    py: Python<'_>,
-    start: Point,
-    (route, metrics, shading_dropped): (Option<Route>, Option<Metrics>, bool),
-) -> PyResult<PyRouteResult> {
+/// The Python result of a route from `start`.
+fn route_result(py: Python<'_>, start: Point, found: RouteResult) -> PyResult<PyRouteResult> {
     Ok(PyRouteResult {
         start,
-        route: route.map(|route| points_array(py, &route.cells).unbind()),
-        metrics: metrics
+        route: found
+            .route
+            .map(|route| points_array(py, &route.cells).unbind()),
+        metrics: found
+            .metrics
             .map(|metrics| Py::new(py, PyMetrics::from(metrics)))
             .transpose()?,
-        shading_dropped,
+        shading_dropped: found.shading_dropped,
     })
+}
+
+/// The core object behind a `DynamicMap`.
+enum Keeper {
+    Planner(Planner),
+    DStarLite(DStarLite),
+}
+
+impl Keeper {
+    fn shape(&self) -> (usize, usize) {
+        match self {
+            Keeper::Planner(planner) => planner.shape(),
+            Keeper::DStarLite(search) => search.shape(),
+        }
+    }
+
+    fn cells(&self) -> &[u8] {
+        match self {
+            Keeper::Planner(planner) => planner.cells(),
+            Keeper::DStarLite(search) => search.cells(),
+        }
+    }
+
+    fn codes(&self) -> &[u8] {
+        match self {
+            Keeper::Planner(planner) => planner.codes(),
+            Keeper::DStarLite(search) => search.codes(),
+        }
+    }
+
+    fn set_cells(&mut self, cells: &[Point], value: u8) -> Result<(), Error> {
+        match self {
+            Keeper::Planner(planner) => planner.set_cells(cells, value).map(|_| ()),
+            Keeper::DStarLite(search) => search.set_cells(cells, value),
+        }
+    }
+
+    fn update(&mut self, cells: &[u8]) -> Result<(), Error> {
+        match self {
+            Keeper::Planner(planner) => planner.update(cells).map(|_| ()),
+            Keeper::DStarLite(search) => search.update(cells),
+        }
+    }
+}
+
+/// A map that changes, kept by a `Planner` or a `DStarLite`: the changes both take.
+#[pyclass(name = "DynamicMap", module = "caplan._core", subclass)]
+pub struct PyDynamicMap {
+    keeper: Keeper,
+}
+
+/// The map `grid` of `cell_size` metres a cell, towards `goal`, with `options`, made
+/// into the core's `make` with the GIL released.
+fn made<T: Send>(
+    py: Python<'_>,
+    grid: &PyReadonlyArray2<'_, u8>,
+    (goal, options, cell_size): (&Bound<'_, PyAny>, &PyPlanOptions, Option<f64>),
+    make: fn(&Grid<'_>, Point, &PlanOptions) -> Result<T, Error>,
+) -> PyResult<T> {
+    let cells = Cells::of(grid);
+    let map = cells.grid(cell_size)?;
+    let goal = point(Endpoint::Goal, goal, &map)?;
+    let options = options.inner;
+    Ok(py.detach(|| make(&map, goal, &options))?)
 }
 
 /// Cells `(x, y)` of an int64 `(N, 2)` array, each inside a map of `shape`.
@@ -101,14 +155,86 @@ fn cells_of(cells: &PyReadonlyArray2<'_, i64>, shape: (usize, usize)) -> PyResul
         .collect()
 }
 
-/// A cell value from a Python int: 0, 1 or 2 (else the first cell's
-/// [`Error::BadCellValue`]).
-fn cell_value(value: i64, cells: &[Point]) -> Result<u8, Error> {
-    match u8::try_from(value) {
-        Ok(code @ 0..=2) => Ok(code),
-        _ => {
-            let (x, y) = cells.first().copied().unwrap_or_default();
-            Err(Error::BadCellValue { x, y, value })
+#[pymethods]
+impl PyDynamicMap {
+    /// Sets the cells of an int64 `(N, 2)` array of `(x, y)` to `value` (0 free, 1
+    /// wall, 2 obstacle); nothing changes when a change is refused.
+    fn set_cells(
+        &mut self,
+        py: Python<'_>,
+        cells: PyReadonlyArray2<'_, i64>,
+        value: i64,
+    ) -> PyResult<()> {
+        let cells = cells_of(&cells, self.keeper.shape())?;
+        let value = match u8::try_from(value) {
+            Ok(code @ 0..=2) => code,
+            _ => {
+                let (x, y) = cells.first().copied().unwrap_or_default();
+                return Err(Error::BadCellValue { x, y, value }.into());
+            }
+        };
+        let keeper = &mut self.keeper;
+        Ok(py.detach(|| keeper.set_cells(&cells, value))?)
+    }
+
+    /// Replaces the map by `grid` (the same shape); only the differences are applied.
+    fn update(&mut self, py: Python<'_>, grid: PyReadonlyArray2<'_, u8>) -> PyResult<()> {
+        let cells = Cells::of(&grid);
+        let (width, height) = self.keeper.shape();
+        if cells.shape() != (width, height) {
+            return Err(Error::ShapeMismatch {
+                width,
+                height,
+                cells: cells.shape().0 * cells.shape().1,
+            }
+            .into());
+        }
+        let map = cells.grid(None)?;
+        let keeper = &mut self.keeper;
+        Ok(py.detach(|| keeper.update(map.cells()))?)
+    }
+
+    /// The route from `start` (the robot's cell) and its metrics (the planner's
+    /// without copying its field and lattice).
+    fn route(&mut self, py: Python<'_>, start: &Bound<'_, PyAny>) -> PyResult<PyRouteResult> {
+        let start = point_within(Endpoint::Start, start, self.keeper.shape())?;
+        let keeper = &mut self.keeper;
+        let found = py.detach(|| match keeper {
+            Keeper::Planner(planner) => planner.route(start),
+            Keeper::DStarLite(search) => search.route(start),
+        })?;
+        route_result(py, start, found)
+    }
+
+    /// A copy of the current map, uint8 `[y, x]`.
+    #[getter]
+    fn grid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<u8>> {
+        let (width, height) = self.keeper.shape();
+        array_2d(py, width, height, self.keeper.cells().to_vec())
+    }
+
+    /// A copy of the lattice after phases 1 and 2, uint8 `[y, x]` codes of
+    /// docs/model.md §1 (the planner's with the goal and no start; D* Lite's with the
+    /// last start too).
+    #[getter]
+    fn lattice<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<u8>> {
+        let (width, height) = self.keeper.shape();
+        array_2d(py, width, height, self.keeper.codes().to_vec())
+    }
+}
+
+impl PyDynamicMap {
+    fn planner(&mut self) -> PyResult<&mut Planner> {
+        match &mut self.keeper {
+            Keeper::Planner(planner) => Ok(planner),
+            Keeper::DStarLite(_) => Err(pyo3::exceptions::PyTypeError::new_err("not a Planner")),
+        }
+    }
+
+    fn search(&mut self) -> PyResult<&mut DStarLite> {
+        match &mut self.keeper {
+            Keeper::DStarLite(search) => Ok(search),
+            Keeper::Planner(_) => Err(pyo3::exceptions::PyTypeError::new_err("not a DStarLite")),
         }
     }
 }
@@ -146,10 +272,8 @@ fn update_dict<'py>(py: Python<'py>, update: &Update) -> PyResult<Bound<'py, PyD
 /// phases 1 and 2 and the goal distance are kept, and repaired locally by `set_cells`
 /// and `update`; `plan(start)` equals `plan(grid, start, goal, options)` on the current
 /// map. Made by `caplan.Planner`.
-#[pyclass(name = "Planner", module = "caplan._core", subclass)]
-pub struct PyPlanner {
-    inner: Planner,
-}
+#[pyclass(name = "Planner", module = "caplan._core", extends = PyDynamicMap, subclass)]
+pub struct PyPlanner;
 
 #[pymethods]
 impl PyPlanner {
@@ -161,149 +285,75 @@ impl PyPlanner {
         goal: &Bound<'_, PyAny>,
         options: &PyPlanOptions,
         cell_size: Option<f64>,
-    ) -> PyResult<Self> {
-        let cells = Cells::of(&grid);
-        let map = cells.grid(cell_size)?;
-        let goal = point(Endpoint::Goal, goal, &map)?;
-        let options = options.inner;
-        let inner = py.detach(|| Planner::new(&map, goal, &options))?;
-        Ok(PyPlanner { inner })
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let keeper = Keeper::Planner(made(py, &grid, (goal, options, cell_size), Planner::new)?);
+        Ok(PyClassInitializer::from(PyDynamicMap { keeper }).add_subclass(PyPlanner))
     }
 
     /// The plan from `start`, a `PlanResult` as `caplan.plan` returns it.
-    fn plan(&mut self, py: Python<'_>, start: &Bound<'_, PyAny>) -> PyResult<PyPlanResult> {
-        let start = self.start(start)?;
-        let inner = &mut self.inner;
+    fn plan(mut slf: PyRefMut<'_, Self>, start: &Bound<'_, PyAny>) -> PyResult<PyPlanResult> {
+        let py = slf.py();
+        let planner = slf.as_super().planner()?;
+        let start = point_within(Endpoint::Start, start, planner.shape())?;
         let (result, codes) = py.detach(|| {
-            let result = inner.plan(start)?;
-            let codes = inner.plan_codes(&result);
+            let result = planner.plan(start)?;
+            let codes = planner.plan_codes(&result);
             Ok::<_, Error>((result, codes))
         })?;
-        plan_result_with_codes(py, (start, self.inner.goal()), result, codes)
-    }
-
-    /// The route from `start` and its metrics, without copying the field and lattice.
-    fn route(&mut self, py: Python<'_>, start: &Bound<'_, PyAny>) -> PyResult<PyRouteResult> {
-        let start = self.start(start)?;
-        let inner = &mut self.inner;
-        let found = py.detach(|| inner.route(start))?;
-        route_result(
-            py,
-            start,
-            (found.route, found.metrics, found.shading_dropped),
-        )
-    }
-
-    /// Sets the cells of an int64 `(N, 2)` array of `(x, y)` to `value`.
-    fn set_cells(
-        &mut self,
-        py: Python<'_>,
-        cells: PyReadonlyArray2<'_, i64>,
-        value: i64,
-    ) -> PyResult<()> {
-        let cells = cells_of(&cells, self.inner.shape())?;
-        let value = cell_value(value, &cells)?;
-        let inner = &mut self.inner;
-        py.detach(|| inner.set_cells(&cells, value).map(|_| ()))?;
-        Ok(())
-    }
-
-    /// Replaces the map by `grid` (the same shape); only the differences are applied.
-    fn update(&mut self, py: Python<'_>, grid: PyReadonlyArray2<'_, u8>) -> PyResult<()> {
-        let cells = Cells::of(&grid);
-        let (width, height) = self.inner.shape();
-        if cells.shape() != (width, height) {
-            return Err(Error::ShapeMismatch {
-                width,
-                height,
-                cells: cells.shape().0 * cells.shape().1,
-            }
-            .into());
-        }
-        let map = cells.grid(None)?;
-        let inner = &mut self.inner;
-        py.detach(|| inner.update(map.cells()).map(|_| ()))?;
-        Ok(())
+        plan_result_with_codes(py, (start, planner.goal()), result, codes)
     }
 
     /// The goal `(x, y)`; setting it repairs the lattice and diffuses a new field.
     #[getter]
-    fn get_goal(&self) -> (usize, usize) {
-        self.inner.goal()
+    fn get_goal(mut slf: PyRefMut<'_, Self>) -> PyResult<(usize, usize)> {
+        Ok(slf.as_super().planner()?.goal())
     }
 
     #[setter]
-    fn set_goal(&mut self, py: Python<'_>, goal: &Bound<'_, PyAny>) -> PyResult<()> {
-        let goal = self.endpoint(Endpoint::Goal, goal)?;
-        let inner = &mut self.inner;
-        py.detach(|| inner.set_goal(goal).map(|_| ()))?;
+    fn set_goal(mut slf: PyRefMut<'_, Self>, goal: &Bound<'_, PyAny>) -> PyResult<()> {
+        let py = slf.py();
+        let planner = slf.as_super().planner()?;
+        let goal = point_within(Endpoint::Goal, goal, planner.shape())?;
+        py.detach(|| planner.set_goal(goal).map(|_| ()))?;
         Ok(())
     }
 
     /// The plan options.
     #[getter]
-    fn options(&self) -> PyPlanOptions {
-        PyPlanOptions {
-            inner: *self.inner.options(),
-        }
-    }
-
-    /// A copy of the current map, uint8 `[y, x]`.
-    #[getter]
-    fn grid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<u8>> {
-        let (width, height) = self.inner.shape();
-        array_2d(py, width, height, self.inner.cells().to_vec())
-    }
-
-    /// A copy of the lattice after phases 1 and 2 (with the goal, no start), uint8
-    /// `[y, x]` codes of docs/model.md §1.
-    #[getter]
-    fn lattice<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<u8>> {
-        let (width, height) = self.inner.shape();
-        array_2d(py, width, height, self.inner.codes().to_vec())
+    fn options(mut slf: PyRefMut<'_, Self>) -> PyResult<PyPlanOptions> {
+        let inner = *slf.as_super().planner()?.options();
+        Ok(PyPlanOptions { inner })
     }
 
     /// A copy of the goal distance of the lattice without a start, float64 `[y, x]`.
     #[getter]
-    fn goal_distance<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (width, height) = self.inner.shape();
-        let inner = &mut self.inner;
-        let field = py.detach(|| inner.goal_distance())?;
+    fn goal_distance(mut slf: PyRefMut<'_, Self>) -> PyResult<Bound<'_, PyArray2<f64>>> {
+        let py = slf.py();
+        let planner = slf.as_super().planner()?;
+        let (width, height) = planner.shape();
+        let field = py.detach(|| planner.goal_distance())?;
         Ok(array_2d(py, width, height, field.into_values()))
     }
 
     /// What the last change did, phase by phase, and how the last plan was made.
     #[getter]
-    fn last_update<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        update_dict(py, self.inner.last_update())
+    fn last_update(mut slf: PyRefMut<'_, Self>) -> PyResult<Bound<'_, PyDict>> {
+        let py = slf.py();
+        update_dict(py, slf.as_super().planner()?.last_update())
     }
 
     /// Bytes of the map, lattice and field the planner keeps.
     #[getter]
-    fn nbytes(&self) -> usize {
-        self.inner.bytes()
-    }
-}
-
-impl PyPlanner {
-    fn endpoint(&self, endpoint: Endpoint, value: &Bound<'_, PyAny>) -> PyResult<Point> {
-        point_within(endpoint, value, self.inner.shape())
-    }
-
-    fn start(&self, value: &Bound<'_, PyAny>) -> PyResult<Point> {
-        self.endpoint(Endpoint::Start, value)
+    fn nbytes(mut slf: PyRefMut<'_, Self>) -> PyResult<usize> {
+        Ok(slf.as_super().planner()?.bytes())
     }
 }
 
 /// D* Lite (Koenig and Likhachev, 2002) on the planner's lattice, costs and corner
 /// rule, searching from the goal and repairing its search as cells change and the
 /// robot moves: the baseline of `Planner`. Made by `caplan.DStarLite`.
-#[pyclass(name = "DStarLite", module = "caplan._core", subclass)]
-pub struct PyDStarLite {
-    inner: DStarLite,
-    expanded: usize,
-    seconds: (f64, f64),
-}
+#[pyclass(name = "DStarLite", module = "caplan._core", extends = PyDynamicMap, subclass)]
+pub struct PyDStarLite;
 
 #[pymethods]
 impl PyDStarLite {
@@ -315,113 +365,45 @@ impl PyDStarLite {
         goal: &Bound<'_, PyAny>,
         options: &PyPlanOptions,
         cell_size: Option<f64>,
-    ) -> PyResult<Self> {
-        let cells = Cells::of(&grid);
-        let map = cells.grid(cell_size)?;
-        let goal = point(Endpoint::Goal, goal, &map)?;
-        let options = options.inner;
-        let inner = py.detach(|| DStarLite::new(&map, goal, &options))?;
-        Ok(PyDStarLite {
-            inner,
-            expanded: 0,
-            seconds: (0.0, 0.0),
-        })
-    }
-
-    /// The route from `start` (the robot's cell) and its metrics.
-    fn route(&mut self, py: Python<'_>, start: &Bound<'_, PyAny>) -> PyResult<PyRouteResult> {
-        let start = point_within(Endpoint::Start, start, self.shape())?;
-        let inner = &mut self.inner;
-        let found = py.detach(|| inner.route(start))?;
-        (self.expanded, self.seconds) = (found.expanded, found.seconds);
-        route_result(
-            py,
-            start,
-            (found.route, found.metrics, found.shading_dropped),
-        )
-    }
-
-    /// Sets the cells of an int64 `(N, 2)` array of `(x, y)` to `value`.
-    fn set_cells(
-        &mut self,
-        py: Python<'_>,
-        cells: PyReadonlyArray2<'_, i64>,
-        value: i64,
-    ) -> PyResult<()> {
-        let cells = cells_of(&cells, self.shape())?;
-        let value = cell_value(value, &cells)?;
-        let inner = &mut self.inner;
-        py.detach(|| inner.set_cells(&cells, value))?;
-        Ok(())
-    }
-
-    /// Replaces the map by `grid` (the same shape); only the differences are applied.
-    fn update(&mut self, py: Python<'_>, grid: PyReadonlyArray2<'_, u8>) -> PyResult<()> {
-        let cells = Cells::of(&grid);
-        let (width, height) = self.shape();
-        if cells.shape() != (width, height) {
-            return Err(Error::ShapeMismatch {
-                width,
-                height,
-                cells: cells.shape().0 * cells.shape().1,
-            }
-            .into());
-        }
-        let map = cells.grid(None)?;
-        let inner = &mut self.inner;
-        py.detach(|| inner.update(map.cells()))?;
-        Ok(())
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let made = made(py, &grid, (goal, options, cell_size), DStarLite::new);
+        let map = PyDynamicMap {
+            keeper: Keeper::DStarLite(made?),
+        };
+        Ok(PyClassInitializer::from(map).add_subclass(PyDStarLite))
     }
 
     /// The goal `(x, y)`.
     #[getter]
-    fn goal(&self) -> (usize, usize) {
-        self.inner.goal()
-    }
-
-    /// A copy of the current map, uint8 `[y, x]`.
-    #[getter]
-    fn grid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<u8>> {
-        let (width, height) = self.shape();
-        array_2d(py, width, height, self.inner.cells().to_vec())
-    }
-
-    /// A copy of the lattice searched (with the goal and the last start).
-    #[getter]
-    fn lattice<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<u8>> {
-        let (width, height) = self.shape();
-        array_2d(py, width, height, self.inner.codes().to_vec())
+    fn goal(mut slf: PyRefMut<'_, Self>) -> PyResult<(usize, usize)> {
+        Ok(slf.as_super().search()?.goal())
     }
 
     /// The last route's work: `expanded` cells, `seconds` of the lattice repair and of
     /// the search.
     #[getter]
-    fn last_update<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn last_update(mut slf: PyRefMut<'_, Self>) -> PyResult<Bound<'_, PyDict>> {
+        let py = slf.py();
+        let stats = slf.as_super().search()?.last_search();
         let dict = PyDict::new(py);
-        dict.set_item("expanded", self.expanded)?;
+        dict.set_item("expanded", stats.expanded)?;
         let seconds = PyDict::new(py);
-        seconds.set_item("lattice", self.seconds.0)?;
-        seconds.set_item("search", self.seconds.1)?;
+        seconds.set_item("lattice", stats.seconds.0)?;
+        seconds.set_item("search", stats.seconds.1)?;
         dict.set_item("seconds", seconds)?;
         Ok(dict)
     }
 
     /// Bytes of the map, lattice and search state.
     #[getter]
-    fn nbytes(&self) -> usize {
-        self.inner.bytes()
-    }
-}
-
-impl PyDStarLite {
-    fn shape(&self) -> (usize, usize) {
-        let lattice = self.inner.lattice();
-        (lattice.width(), lattice.height())
+    fn nbytes(mut slf: PyRefMut<'_, Self>) -> PyResult<usize> {
+        Ok(slf.as_super().search()?.bytes())
     }
 }
 
 /// Adds the dynamic classes to `_core`.
 pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    module.add_class::<PyDynamicMap>()?;
     module.add_class::<PyPlanner>()?;
     module.add_class::<PyDStarLite>()?;
     module.add_class::<PyRouteResult>()?;

@@ -127,17 +127,7 @@ impl PyPlanResult {
         dict.set_item("variant", &self.variant)?;
         dict.set_item("start", [self.start.0, self.start.1])?;
         dict.set_item("goal", [self.goal.0, self.goal.1])?;
-        dict.set_item("found", self.found())?;
-        let route = match &self.route {
-            Some(route) => Some(route.bind(py).call_method0("tolist")?),
-            None => None,
-        };
-        dict.set_item("route", route)?;
-        let metrics = match &self.metrics {
-            Some(metrics) => Some(metrics.get().to_dict(py)?),
-            None => None,
-        };
-        dict.set_item("metrics", metrics)?;
+        route_items(&dict, &self.route, &self.metrics)?;
         dict.set_item("steps", self.steps.bind(py).copy()?)?;
         dict.set_item("timings", self.timings.bind(py).copy()?)?;
         dict.set_item("enlarged_cells", self.enlarged_cells)?;
@@ -162,6 +152,27 @@ impl PyPlanResult {
             self.variant, self.start, self.goal
         )
     }
+}
+
+/// Sets `found`, `route` (a list of `[x, y]` or `None`) and `metrics` (a dict or
+/// `None`) in `dict`, the JSON-ready form of a result.
+pub(super) fn route_items(
+    dict: &Bound<'_, PyDict>,
+    route: &Option<Py<PyArray2<i32>>>,
+    metrics: &Option<Py<PyMetrics>>,
+) -> PyResult<()> {
+    let py = dict.py();
+    dict.set_item("found", route.is_some())?;
+    let route = match route {
+        Some(route) => Some(route.bind(py).call_method0("tolist")?),
+        None => None,
+    };
+    dict.set_item("route", route)?;
+    let metrics = match metrics {
+        Some(metrics) => Some(metrics.get().to_dict(py)?),
+        None => None,
+    };
+    dict.set_item("metrics", metrics)
 }
 
 /// What a result holds besides the phases: the route and its metrics, the field and
