@@ -2,25 +2,27 @@
 //! distance of one goal, and repairs them locally when map cells change, so that a plan
 //! from any start equals the whole plan on the current map.
 //!
-//! - [`lattice`]: phases 1 and 2 kept up to date, change group by change group
-//!   ([`enlarge`] within `inflate` cells, [`shade`] in a region grown until it holds).
-//! - [`field`]: the goal distance in the exact wave's ticks, repaired by a raise and a
-//!   lower wave ([`queue`] keeps their cells in tick order).
+//! - `lattice`: phases 1 and 2 kept up to date, change group by change group
+//!   (`enlarge` within `inflate` cells, `shade` in a region grown until it holds).
+//! - `field`: the goal distance in the exact wave's ticks, repaired by a raise and a
+//!   lower wave (`queue` keeps their cells in tick order).
 //! - [`update`]: what the last change and plan did.
 //!
-//! A plan reads the kept field when the start lies on a cell the goal-only lattice
-//! leaves free (a robot's own cell normally is) and the diffusion is exact with a wave
-//! clock. Otherwise it computes what depends on the start for that call: the
-//! literal and stop-at-start diffusions stop at the start, costs without a wave clock
-//! are diffused once per change, a start on an enlarged or shaded cell changes the
-//! lattice around it (the whole plan is made), and dropping the shading needs the
-//! field of the enlarged lattice (docs/model.md §3). [`update::Update::plan`] says which.
+//! A plan reads the kept field when the diffusion is exact with a wave clock
+//! (`planning`); a start on a cell the goal-only lattice blocks is pinned for the
+//! plan, lattice and field repaired around it and back. Otherwise it computes what
+//! depends on the start for that call: the literal and stop-at-start diffusions stop
+//! at the start, costs without a wave clock are diffused once per change, and dropping
+//! the shading needs the field of the enlarged lattice (docs/model.md §3).
+//! [`update::Update::plan`] says which.
 
 pub(crate) mod changes;
 mod enlarge;
 mod field;
 pub(crate) mod lattice;
+mod planning;
 mod queue;
+mod reach;
 mod shade;
 mod steps;
 pub mod update;
@@ -34,29 +36,27 @@ use crate::diffusion::{diffuse_goal_distance, tick_ratio, DistanceField};
 use crate::error::{Endpoint, Error};
 use crate::grid::Grid;
 use crate::lattice::{Lattice, Point};
-use crate::metrics::{measure, Metrics};
+use crate::metrics::Metrics;
 use crate::options::{Diffusion, PlanOptions};
-use crate::planner::{finish_plan, plan, PhaseStats, PhaseTimings, Plan, Preprocessed};
-use crate::route::{extract_route, Route};
-use crate::state::CellState;
+use crate::route::Route;
 pub(crate) use changes::{check_goal_stays_free, checked_changes, differences, free_cell};
 use field::TickField;
 use lattice::{DynamicLattice, LatticeRepair};
 use std::time::Instant;
-use update::{Change, Method, PhaseUpdate, PlanSource, PlanUpdate, Update};
+use update::{Change, Method, PhaseUpdate, Update};
 use window::Pins;
 
 /// How the planner keeps its goal distance.
 enum Field {
     /// Exact with a wave clock: in ticks, repaired at every change.
-    Ticks(TickField),
+    Ticks(Box<TickField>),
     /// Exact with other costs: diffused at the first plan after a change.
     Cached(Option<DistanceField>),
     /// Literal or stop-at-start: diffused for each plan, since it stops at the start.
     PerPlan,
 }
 
-/// A route alone, without the field and lattice a [`Plan`] copies.
+/// A route alone, without the field and lattice a [`crate::Plan`] copies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RouteResult {
     /// The route, or `None` when the start has no goal distance.
@@ -68,7 +68,7 @@ pub struct RouteResult {
 }
 
 /// A planner for one goal on a map that changes: `plan(start)` equals
-/// [`plan`]`(map, start, goal, options)` on the current map, route, metrics, goal
+/// [`crate::plan`]`(map, start, goal, options)` on the current map, route, metrics, goal
 /// distance, lattice and step counts alike, after any sequence of changes.
 ///
 /// ```
@@ -144,11 +144,11 @@ impl Planner {
         let (width, height) = self.lattice.shape();
         Ok(match (self.options.diffusion, ticks) {
             (Diffusion::Exact, Some(ticks)) if TickField::fits(width * height, ticks) => {
-                Field::Ticks(TickField::diffuse(
+                Field::Ticks(Box::new(TickField::diffuse(
                     self.lattice.lattice(),
                     &diffusion,
                     ticks,
-                )?)
+                )?))
             }
             (Diffusion::Exact, _) => Field::Cached(None),
             _ => Field::PerPlan,
@@ -191,26 +191,6 @@ impl Planner {
     /// The codes of the lattice (docs/model.md §1), row-major.
     pub fn codes(&self) -> &[u8] {
         self.lattice.codes()
-    }
-
-    /// The codes of the lattice of `result`, the plan this planner made last: copied
-    /// from the kept codes when it planned on the kept lattice.
-    pub fn plan_codes(&self, result: &Plan) -> Vec<u8> {
-        let kept = self.last_update.plan.source != PlanSource::Whole && !result.shading_dropped;
-        // The goal's code wins where the two coincide, as in `Lattice::codes`.
-        match result
-            .lattice
-            .start()
-            .filter(|&start| kept && start != self.goal)
-        {
-            Some((x, y)) => {
-                let mut codes = self.lattice.codes().to_vec();
-                codes[y * self.shape().0 + x] = CellState::Start.code();
-                codes
-            }
-            None if kept => self.lattice.codes().to_vec(),
-            None => result.lattice.codes(),
-        }
     }
 
     /// What the last change and plan did.
@@ -323,33 +303,47 @@ impl Planner {
         let pins = Pins::of(self.lattice.lattice());
         let repair = self.lattice.apply(changes, pins);
         let mut update = self.lattice_update(&repair, change, changed);
-        let field_clock = Instant::now();
+        self.repair_field(&repair, &mut update)?;
+        update.seconds = clock.elapsed().as_secs_f64();
+        self.last_update = update;
+        Ok(&self.last_update)
+    }
+
+    /// Brings the field up to date with the lattice repair `repair`, recorded in
+    /// `update`.
+    ///
+    /// # Errors
+    /// Those of the full wave when it runs instead of the repair (none in practice: the
+    /// lattice has its goal).
+    fn repair_field(&mut self, repair: &LatticeRepair, update: &mut Update) -> Result<(), Error> {
+        let clock = Instant::now();
+        let flipped = !(repair.blocked.is_empty() && repair.opened.is_empty());
         match &mut self.field {
-            Field::Ticks(ticks) => {
-                if !(repair.blocked.is_empty() && repair.opened.is_empty()) {
-                    let traversable = self.lattice.traversable();
-                    let done =
-                        ticks.repair(traversable, self.goal, &repair.blocked, &repair.opened);
-                    update.raised = done.raised;
-                    update.lowered = done.lowered;
-                    update.diffuse = PhaseUpdate {
-                        method: Method::Local,
-                        cells: done.raised + done.lowered,
-                        seconds: field_clock.elapsed().as_secs_f64(),
-                    };
-                }
+            Field::Ticks(ticks) if flipped => {
+                let lattice = (self.lattice.lattice(), self.lattice.traversable());
+                let done = ticks.repair(lattice, &repair.blocked, &repair.opened)?;
+                update.raised = done.raised;
+                update.lowered = done.lowered;
+                update.diffuse = PhaseUpdate {
+                    method: if done.whole {
+                        Method::Whole
+                    } else {
+                        Method::Local
+                    },
+                    cells: done.raised + done.lowered,
+                    seconds: clock.elapsed().as_secs_f64(),
+                };
             }
+            Field::Ticks(_) => {}
             Field::Cached(cached) => {
-                if !(repair.blocked.is_empty() && repair.opened.is_empty()) {
+                if flipped {
                     *cached = None;
                     update.diffuse.method = Method::Deferred;
                 }
             }
             Field::PerPlan => update.diffuse.method = Method::Deferred,
         }
-        update.seconds = clock.elapsed().as_secs_f64();
-        self.last_update = update;
-        Ok(&self.last_update)
+        Ok(())
     }
 
     /// The record of a change whose lattice repair was `repair`.
@@ -383,136 +377,5 @@ impl Planner {
             },
             ..Update::default()
         }
-    }
-
-    /// The plan from `start` on the current map: that of [`plan`] with the planner's
-    /// goal and options.
-    ///
-    /// # Errors
-    /// Those of [`Grid::check_endpoint`] for the start.
-    pub fn plan(&mut self, start: Point) -> Result<Plan, Error> {
-        let clock = Instant::now();
-        let (result, source, reason) = self.plan_from(start)?;
-        let reason = if result.shading_dropped {
-            "the shading cut the goal off: the field of the enlarged lattice"
-        } else {
-            reason
-        };
-        self.last_update.plan = PlanUpdate {
-            source,
-            reason,
-            seconds: clock.elapsed().as_secs_f64(),
-        };
-        Ok(result)
-    }
-
-    fn plan_from(&mut self, start: Point) -> Result<(Plan, PlanSource, &'static str), Error> {
-        self.check_free(Endpoint::Start, start)?;
-        if !self.lattice.traversable().get(start.0, start.1) {
-            let grid = Grid::new(self.shape().0, self.shape().1, self.lattice.grid())?
-                .with_cell_size(self.cell_size)?;
-            let whole = plan(&grid, start, self.goal, &self.options)?;
-            let reason = "the start lies on a cell the goal-only lattice blocks";
-            return Ok((whole, PlanSource::Whole, reason));
-        }
-        let diffusion = self.options.diffusion_options(Some(start))?;
-        let (source, reason, field) = match &mut self.field {
-            Field::Ticks(ticks) => (PlanSource::Kept, "", Some(ticks.field().clone())),
-            Field::Cached(cached) => {
-                let (source, reason) = match cached {
-                    Some(_) => (PlanSource::Kept, ""),
-                    None => (
-                        PlanSource::Diffused,
-                        "costs without a wave clock: diffused once per change",
-                    ),
-                };
-                let lattice = self.lattice.lattice();
-                let options = self.options.diffusion_options(None)?;
-                let field = match cached {
-                    Some(field) => field.clone(),
-                    None => cached
-                        .insert(diffuse_goal_distance(lattice, &options)?)
-                        .clone(),
-                };
-                (source, reason, Some(field))
-            }
-            Field::PerPlan => (
-                PlanSource::Diffused,
-                "the literal and stop-at-start diffusions stop at the start",
-                None,
-            ),
-        };
-        let with_start = |lattice: &Lattice| {
-            let mut lattice = lattice.clone();
-            lattice.set_start(start);
-            lattice
-        };
-        let [(enlarge_steps, enlarged_cells), (shade_steps, shaded_cells)] = self.lattice.counts();
-        let preprocessed = Preprocessed {
-            variant: self.options.variant,
-            lattice: with_start(self.lattice.lattice()),
-            stats: PhaseStats {
-                enlarge_steps,
-                enlarged_cells,
-                shade_steps,
-                shaded_cells,
-                ..PhaseStats::default()
-            },
-            timings: PhaseTimings::default(),
-        };
-        let dynamic = &self.lattice;
-        let unshaded = || {
-            self.options
-                .variant
-                .shades()
-                .then(|| with_start(&dynamic.enlarged()))
-        };
-        let result = finish_plan(
-            preprocessed,
-            unshaded,
-            field,
-            &diffusion,
-            (start, self.cell_size),
-        )?;
-        Ok((result, source, reason))
-    }
-
-    /// The route from `start` and its metrics, as [`Planner::plan`] gives them, without
-    /// copying the field and the lattice when the kept field serves.
-    ///
-    /// # Errors
-    /// Those of [`Planner::plan`].
-    pub fn route(&mut self, start: Point) -> Result<RouteResult, Error> {
-        let clock = Instant::now();
-        self.check_free(Endpoint::Start, start)?;
-        let shaded_cells = self.lattice.counts()[1].1;
-        if let Field::Ticks(ticks) = &self.field {
-            let open = self.lattice.traversable().get(start.0, start.1);
-            if open && (ticks.reaches(start) || shaded_cells == 0) {
-                let diffusion = self.options.diffusion_options(Some(start))?;
-                let route = self.lattice.with_start(start, |lattice| {
-                    extract_route(lattice, ticks.field(), &diffusion)
-                });
-                let metrics = route
-                    .as_ref()
-                    .map(|route| measure(route, self.costs, self.cell_size));
-                self.last_update.plan = PlanUpdate {
-                    source: PlanSource::Kept,
-                    reason: "",
-                    seconds: clock.elapsed().as_secs_f64(),
-                };
-                return Ok(RouteResult {
-                    route,
-                    metrics,
-                    shading_dropped: false,
-                });
-            }
-        }
-        let result = self.plan(start)?;
-        Ok(RouteResult {
-            route: result.route,
-            metrics: result.metrics,
-            shading_dropped: result.shading_dropped,
-        })
     }
 }

@@ -314,7 +314,8 @@ pub(crate) fn check_sequence(case: &Sequence) -> Result<usize, TestCaseError> {
                     case.options
                 )));
             }
-            prop_assert_eq!(planner.plan_codes(&kept), whole.lattice.codes());
+            let (_, codes) = planner.plan_and_codes(start, true).unwrap();
+            prop_assert_eq!(codes, Some(whole.lattice.codes()));
             prop_assert_eq!(planner.codes(), &planner.lattice().codes()[..]);
             let route = planner.route(start).unwrap();
             prop_assert_eq!(route.route, whole.route);
@@ -390,7 +391,44 @@ fn starts_in_the_margin_are_planned_whole() {
     let kept = planner.plan(start).unwrap();
     let whole = plan(&grid, start, (10, 4), &options).unwrap();
     assert_eq!(plan_mismatch(&kept, &whole), None);
-    assert_eq!(planner.last_update().plan.source.name(), "whole");
+    assert_eq!(planner.last_update().plan.source.name(), "kept");
+    assert!(planner.last_update().plan.reason.contains("pinned"));
+    // Pinned for the plan only: the lattice is the goal-only one again.
+    assert_eq!(
+        planner.lattice().state(4, 4),
+        crate::CellState::VirtualObstacle
+    );
     planner.plan((1, 1)).unwrap();
     assert_eq!(planner.last_update().plan.source.name(), "kept");
+}
+
+/// Closing the one door to most of the map raises more cells than a repair pays for:
+/// the full wave runs instead, and opening it again is a lower wave alone.
+#[test]
+fn cutting_off_most_of_the_field_runs_the_full_wave() {
+    let (width, height) = (40, 20);
+    let mut cells = vec![0u8; width * height];
+    for y in 0..height {
+        if !(9..12).contains(&y) {
+            cells[y * width + 5] = 1;
+        }
+    }
+    let grid = Grid::new(width, height, &cells).unwrap();
+    let options = PlanOptions {
+        inflate: 0,
+        ..PlanOptions::default()
+    };
+    let mut planner = Planner::new(&grid, (1, 10), &options).unwrap();
+    let door: Vec<Point> = (9..12).map(|y| (5, y)).collect();
+    for (value, method) in [(1, "whole"), (0, "local")] {
+        let update = planner.set_cells(&door, value).unwrap();
+        assert_eq!(update.diffuse.method.name(), method);
+        for &(x, y) in &door {
+            cells[y * width + x] = value;
+        }
+        let grid = Grid::new(width, height, &cells).unwrap();
+        let whole = plan(&grid, (30, 10), (1, 10), &options).unwrap();
+        let kept = planner.plan((30, 10)).unwrap();
+        assert_eq!(plan_mismatch(&kept, &whole), None);
+    }
 }

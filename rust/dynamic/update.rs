@@ -75,18 +75,15 @@ pub enum PlanSource {
     Kept,
     /// Diffused for this plan on the kept lattice.
     Diffused,
-    /// The whole plan from the map, phases 1 and 2 included.
-    Whole,
 }
 
 impl PlanSource {
-    /// `none`, `kept`, `diffused` or `whole`.
+    /// `none`, `kept` or `diffused`.
     pub fn name(self) -> &'static str {
         match self {
             PlanSource::None => "none",
             PlanSource::Kept => "kept",
             PlanSource::Diffused => "diffused",
-            PlanSource::Whole => "whole",
         }
     }
 }
@@ -96,7 +93,8 @@ impl PlanSource {
 pub struct PlanUpdate {
     /// Where its field came from.
     pub source: PlanSource,
-    /// Why, when the field was not the kept one (or the shading was dropped).
+    /// Why, when the field was not the kept one as it was (the start pinned, the
+    /// shading dropped, a diffusion that depends on the start).
     pub reason: &'static str,
     /// Seconds of the plan.
     pub seconds: f64,

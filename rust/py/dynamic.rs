@@ -78,8 +78,8 @@ fn route_result(py: Python<'_>, start: Point, found: RouteResult) -> PyResult<Py
 
 /// The core object behind a `DynamicMap`.
 enum Keeper {
-    Planner(Planner),
-    DStarLite(DStarLite),
+    Planner(Box<Planner>),
+    DStarLite(Box<DStarLite>),
 }
 
 impl Keeper {
@@ -286,7 +286,12 @@ impl PyPlanner {
         options: &PyPlanOptions,
         cell_size: Option<f64>,
     ) -> PyResult<PyClassInitializer<Self>> {
-        let keeper = Keeper::Planner(made(py, &grid, (goal, options, cell_size), Planner::new)?);
+        let keeper = Keeper::Planner(Box::new(made(
+            py,
+            &grid,
+            (goal, options, cell_size),
+            Planner::new,
+        )?));
         Ok(PyClassInitializer::from(PyDynamicMap { keeper }).add_subclass(PyPlanner))
     }
 
@@ -295,11 +300,8 @@ impl PyPlanner {
         let py = slf.py();
         let planner = slf.as_super().planner()?;
         let start = point_within(Endpoint::Start, start, planner.shape())?;
-        let (result, codes) = py.detach(|| {
-            let result = planner.plan(start)?;
-            let codes = planner.plan_codes(&result);
-            Ok::<_, Error>((result, codes))
-        })?;
+        let (result, codes) = py.detach(|| planner.plan_and_codes(start, true))?;
+        let codes = codes.unwrap_or_else(|| result.lattice.codes());
         plan_result_with_codes(py, (start, planner.goal()), result, codes)
     }
 
@@ -368,7 +370,7 @@ impl PyDStarLite {
     ) -> PyResult<PyClassInitializer<Self>> {
         let made = made(py, &grid, (goal, options, cell_size), DStarLite::new);
         let map = PyDynamicMap {
-            keeper: Keeper::DStarLite(made?),
+            keeper: Keeper::DStarLite(Box::new(made?)),
         };
         Ok(PyClassInitializer::from(map).add_subclass(PyDStarLite))
     }

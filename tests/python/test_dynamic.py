@@ -204,15 +204,20 @@ def test_update_applies_only_the_differences() -> None:
     assert_same_plan(planner.plan((1, 6)), caplan.plan(changed, (1, 6), (28, 6), "PATHP+D"))
 
 
-def test_starts_the_goal_only_lattice_blocks_are_planned_whole() -> None:
+def test_starts_the_goal_only_lattice_blocks_are_pinned_for_the_plan() -> None:
     grid = np.zeros((9, 12), np.uint8)
     grid[4, 5] = 2
     planner = caplan.Planner(grid, goal=(10, 4))
     # (4, 4) is enlarged in the goal-only lattice; the start keeps it free.
     assert planner.lattice[4, 4] == 4
     assert_same_plan(planner.plan((4, 4)), caplan.plan(grid, (4, 4), (10, 4)))
-    assert planner.last_update["plan"]["source"] == "whole"
-    assert "blocks" in planner.last_update["plan"]["reason"]
+    assert planner.last_update["plan"]["source"] == "kept"
+    assert "pinned" in planner.last_update["plan"]["reason"]
+    route = planner.route((4, 4))
+    assert route.metrics.to_dict() == caplan.plan(grid, (4, 4), (10, 4)).metrics.to_dict()
+    # Only for the plan: the kept lattice and field are the goal-only ones again.
+    assert planner.lattice[4, 4] == 4
+    assert np.array_equal(planner.goal_distance, caplan.goal_distance(grid, (10, 4), inflate=1))
 
 
 @pytest.mark.parametrize("diffusion", ["literal", "stop-at-start"])

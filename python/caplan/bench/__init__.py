@@ -16,6 +16,7 @@ This package returns rows of data and prints nothing. Points are ``(x, y)``, arr
 from __future__ import annotations
 
 from caplan.bench.checks import AgreementError, check_field, check_value, path_cost
+from caplan.bench.dynamic import dynamic_rows, event_stream
 from caplan.bench.maps import DEFAULT_SIZES, BenchMap, bench_map, bench_maps, random_map, room_map
 from caplan.bench.peers import (
     ADAPTERS,
@@ -28,6 +29,7 @@ from caplan.bench.peers import (
     tcod_reference,
 )
 from caplan.bench.report import (
+    DEFAULT_TASKS,
     TASKS,
     Report,
     Row,
@@ -41,6 +43,7 @@ from caplan.bench.timing import Repeats, Timing, measure_memory, time_calls
 __all__ = [
     "ADAPTERS",
     "DEFAULT_SIZES",
+    "DEFAULT_TASKS",
     "PEERS",
     "TASKS",
     "Adapter",
@@ -57,7 +60,9 @@ __all__ = [
     "bench_maps",
     "check_field",
     "check_value",
+    "dynamic_rows",
     "ecr_rows",
+    "event_stream",
     "fastest_peer_ratios",
     "field_rows",
     "installed_peers",

@@ -17,7 +17,10 @@ from caplan.bench.peers import PEERS, package_version
 from caplan.bench.timing import Timing
 
 #: The tasks, in the order a report lists them.
-TASKS = ("field", "route", "ecr", "paper")
+TASKS = ("field", "route", "ecr", "paper", "dynamic")
+#: The tasks a run does unless asked: ``dynamic`` times from-scratch plans at every
+#: event, minutes on the largest maps.
+DEFAULT_TASKS = ("field", "route", "ecr", "paper")
 
 
 @dataclass
@@ -55,10 +58,11 @@ class Row:
 
 def fastest_peer_ratios(rows: Sequence[Row]) -> list[dict[str, Any]]:
     """Per task and map, caplan's median against the fastest peer's: how many times
-    faster caplan is (above 1) or slower (below 1)."""
+    faster caplan is (above 1) or slower (below 1). The dynamic task compares its
+    planners among themselves, in its rows."""
     summary = []
     keys = sorted(
-        {(row.task, row.map, row.size) for row in rows},
+        {(row.task, row.map, row.size) for row in rows if row.task != "dynamic"},
         key=lambda k: (TASKS.index(k[0]), k[2], k[1]),
     )
     for task, name, size in keys:

@@ -28,6 +28,7 @@ from caplan.bench.checks import (
     check_route,
     check_value,
 )
+from caplan.bench.dynamic import dynamic_rows
 from caplan.bench.maps import (
     DEFAULT_SIZES,
     FREE,
@@ -50,7 +51,7 @@ from caplan.bench.peers import (
     solvers,
     tcod_reference,
 )
-from caplan.bench.report import TASKS, Report, Row
+from caplan.bench.report import DEFAULT_TASKS, Report, Row
 from caplan.bench.timing import Repeats, format_ms, time_and_measure, time_calls
 from caplan.errors import ParameterError
 
@@ -310,7 +311,7 @@ def run_bench(
     peers: Sequence[str] = PEERS,
     runs: int | Repeats = 5,
     seed: int = 0,
-    tasks: Sequence[str] = TASKS,
+    tasks: Sequence[str] = DEFAULT_TASKS,
     memory: bool = True,
     progress: Callable[[str], None] | None = None,
     adapters: Sequence[Adapter] = ADAPTERS,
@@ -337,6 +338,9 @@ def run_bench(
         if "ecr" in tasks:
             say(f"ecr {bench.name}")
             rows += ecr_rows(bench, installed, repeats, memory)
+        if "dynamic" in tasks and bench.name.startswith("rooms-"):
+            say(f"dynamic {bench.name}")
+            rows += dynamic_rows(bench, seed, repeats)
     if "paper" in tasks:
         say("paper workload")
         rows += paper_rows(seed, repeats)

@@ -16,8 +16,10 @@ import click
 from rich.markup import escape
 from rich.table import Table
 
-from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
+from caplan.bench import PEERS, TASKS, Repeats, Report, Row, installed_peers, run_bench
+from caplan.bench.dynamic import EVENT_MOVES, EVENT_RADIUS, EVENTS, MAX_BLOCK
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
+from caplan.bench.report import DEFAULT_TASKS
 from caplan.bench.timing import format_ms
 from caplan.cli.common import command, say, stderr, stdout
 from caplan.io import DEFAULT_MAX_CELLS
@@ -34,6 +36,8 @@ TASK_TITLES = {
     "route": "2. one route, opposite corners (caplan: PATHP+D, inflate 1, stop-at-start)",
     "ecr": "3. PATHP+D+S pipeline (what ECR costs)",
     "paper": "4. the paper's workload (50 pairs x 3 variants, 100 x 100)",
+    "dynamic": f"5. dynamic map: per event, {EVENTS} events (a 1x1 to {MAX_BLOCK}x{MAX_BLOCK} "
+    f"block appears or vanishes within {EVENT_RADIUS} cells every {EVENT_MOVES} moves)",
 }
 
 
@@ -47,11 +51,14 @@ def _names(value: str, valid: Sequence[str], what: str) -> list[str]:
     return names
 
 
-def _names_option(what: str, valid: Sequence[str], help_text: str) -> Callable[[F], F]:
-    """An option ``--WHAT`` taking names among ``valid``, all of them by default."""
+def _names_option(
+    what: str, valid: Sequence[str], help_text: str, default: Sequence[str] | None = None
+) -> Callable[[F], F]:
+    """An option ``--WHAT`` taking names among ``valid``, ``default`` (all of them)
+    unless given."""
     return click.option(
         f"--{what}",
-        default=",".join(valid),
+        default=",".join(valid if default is None else default),
         show_default=True,
         callback=lambda _ctx, _param, value: _names(value, valid, what),
         help=help_text,
@@ -88,10 +95,49 @@ class _Seconds(click.FloatRange):
         return seconds
 
 
+def _print_dynamic(rows: Sequence[Row]) -> None:
+    """The dynamic task: per planner, its time per event and how many times faster it
+    is than the plan from scratch and than D* Lite."""
+    table = Table(title=TASK_TITLES["dynamic"])
+    columns = ("map", "tool", "median ms", "p90 ms", "max ms", "x scratch", "x D* Lite", "mem")
+    for column in columns:
+        table.add_column(column, justify="left" if column in ("map", "tool") else "right")
+    streams, notes = {}, {}
+    for row in rows:
+        timing, extra = row.timing, row.extra
+        if timing is None or not row.agrees:
+            notes[row.tool] = f"{row.map} {row.tool}: {row.note}"
+            continue
+        memory = extra.get("memory_over_field")
+        table.add_row(
+            row.map,
+            row.tool,
+            format_ms(timing.median),
+            format_ms(extra["p90_s"]),
+            format_ms(timing.max),
+            f"{extra['times_faster_than_scratch']:.1f}",
+            f"{extra['times_faster_than_d_star_lite']:.2f}",
+            "" if memory is None else f"{memory:.2f}",
+        )
+        streams[row.map] = (
+            f"{row.map}: {extra['events']:.0f} events, {extra['appeared']:.0f} appear, "
+            f"{extra['no_route']:.0f} leave no route, {extra['start_pinned']:.0f} with the robot "
+            "in an enlarged margin"
+        )
+        notes[row.tool] = f"{row.tool}: {row.note}"
+    stdout.print(table)
+    for line in [*streams.values(), *notes.values()]:
+        stdout.print(f"  [dim]{escape(line)}[/dim]")
+    stdout.print("  [dim]mem: a Planner's bytes over the goal-distance field's (8 a cell)[/dim]")
+
+
 def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) -> None:
     for task in tasks:
         rows = [row for row in report.rows if row.task == task]
         if not rows:
+            continue
+        if task == "dynamic":
+            _print_dynamic(rows)
             continue
         table = Table(title=TASK_TITLES[task])
         for column in ("map", "tool", "median ms", "min-max ms", "peak MB", "agrees"):
@@ -144,7 +190,12 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
     PEERS,
     "Peers to time, comma-separated, or 'none'; those not installed are listed and skipped.",
 )
-@_names_option("tasks", TASKS, "Tasks to run, comma-separated.")
+@_names_option(
+    "tasks",
+    TASKS,
+    "Tasks to run, comma-separated; 'dynamic' (a changing map) runs only when asked.",
+    DEFAULT_TASKS,
+)
 @click.option(
     "--runs",
     type=click.IntRange(min=1, max=Repeats.max_runs),
@@ -187,7 +238,9 @@ def bench(
 
     Tasks: the exact goal-distance field (K_L 1, K_D 1.5), one route between opposite
     corners, the PATHP+D+S pipeline (what ECR costs) and the paper's workload (50 pairs
-    x 3 variants on a 100 x 100 room map). Times are medians of at least --runs calls
+    x 3 variants on a 100 x 100 room map); with --tasks dynamic, a robot on a room map
+    whose blocks appear and vanish, each event timed for caplan.Planner, D* Lite and
+    caplan.plan from scratch (docs/model.md §9). Times are medians of at least --runs calls
     and --min-time seconds after a warm-up, reported only when the answers agree; the
     ratio is the fastest peer's median over caplan's. Install the peers with
     `pip install caplan[bench]`.
