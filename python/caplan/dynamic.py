@@ -139,7 +139,8 @@ class Planner(_Dynamic, _core.Planner):
     It keeps the lattice of phases 1 and 2 and the goal distance, and repairs them
     around the changed cells (docs/model.md §2–§4): enlargement within ``inflate``
     cells, ECR in a region grown until its result is exact, the goal distance by a
-    raise and a lower wave in the exact wave's ticks. ``plan(start)`` equals
+    raise and a lower wave in the exact wave's ticks (the full wave when more than an
+    eighth of the cells would be raised). ``plan(start)`` equals
     ``caplan.plan(planner.grid, start, planner.goal, options)`` on the current map:
     route, metrics, goal distance (bit for bit), lattice and ``shading_dropped``.
 
@@ -172,11 +173,11 @@ class Planner(_Dynamic, _core.Planner):
     Examples
     --------
     >>> import numpy as np, caplan
-    >>> grid = np.zeros((12, 20), np.uint8)
-    >>> planner = caplan.Planner(grid, goal=(18, 6), variant="PATHP+D")
-    >>> planner.set_cells([(9, y) for y in range(3, 9)], 2)
-    >>> grid[3:9, 9] = 2
-    >>> kept, whole = planner.plan((1, 6)), caplan.plan(grid, (1, 6), (18, 6), "PATHP+D")
+    >>> grid = np.zeros((40, 60), np.uint8)
+    >>> planner = caplan.Planner(grid, goal=(50, 20), variant="PATHP+D")
+    >>> planner.set_cells([(30, y) for y in range(17, 24)], 2)
+    >>> grid[17:24, 30] = 2
+    >>> kept, whole = planner.plan((5, 20)), caplan.plan(grid, (5, 20), (50, 20), "PATHP+D")
     >>> kept.metrics.cost == whole.metrics.cost
     True
     >>> np.array_equal(kept.goal_distance, whole.goal_distance)

@@ -159,24 +159,36 @@ def test_d_star_lite_costs_equal_the_planners(case: tuple) -> None:
 
 
 def test_a_closing_door_is_repaired_locally() -> None:
-    grid = np.zeros((20, 40), np.uint8)
-    grid[:, 20] = 1
-    grid[8:11, 20] = 0
-    planner = caplan.Planner(grid, goal=(35, 9))
-    before = planner.plan((3, 9))
-    planner.set_cells([(20, 8), (20, 9), (20, 10)], 1)
+    # A room of 10 x 10 cells in a corner of a 60 x 60 floor, its door at x = 4..6.
+    grid = np.zeros((60, 60), np.uint8)
+    grid[12, :13] = grid[:13, 12] = 1
+    grid[12, 4:7] = 0
+    planner = caplan.Planner(grid, goal=(40, 40))
+    before = planner.plan((5, 5))
+    planner.set_cells([(4, 12), (5, 12), (6, 12)], 1)
     update = planner.last_update
     assert update["change"] == "set_cells"
     assert update["cells_changed"] == 3
     assert update["enlarge"]["method"] == "local"
     assert update["diffuse"]["method"] == "local"
-    assert update["diffuse"]["raised"] > 0
-    after = planner.plan((3, 9))
+    assert 0 < update["diffuse"]["raised"] < 150
+    after = planner.plan((5, 5))
     assert before.found and not after.found
     assert planner.last_update["plan"]["source"] == "kept"
-    grid[8:11, 20] = 1
-    assert_same_plan(after, caplan.plan(grid, (3, 9), (35, 9)))
+    grid[12, 4:7] = 1
+    assert_same_plan(after, caplan.plan(grid, (5, 5), (40, 40)))
     assert planner.nbytes < 3 * 8 * grid.size
+
+
+def test_cutting_off_most_of_the_map_runs_the_full_wave() -> None:
+    grid = np.zeros((20, 40), np.uint8)
+    grid[:, 20] = 1
+    grid[8:11, 20] = 0
+    planner = caplan.Planner(grid, goal=(35, 9))
+    planner.set_cells([(20, 8), (20, 9), (20, 10)], 1)
+    assert planner.last_update["diffuse"]["method"] == "whole"
+    grid[8:11, 20] = 1
+    assert_same_plan(planner.plan((3, 9)), caplan.plan(grid, (3, 9), (35, 9)))
 
 
 def test_moving_the_goal_gives_a_new_field() -> None:
