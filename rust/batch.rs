@@ -88,10 +88,11 @@ mod tests {
         let pairs = [((0, 0), (11, 8)), ((5, 4), (0, 8))];
         let options = PlanOptions::default();
         let batch = plan_many(&grid, &pairs, &Variant::ALL, &options).unwrap();
-        assert_eq!(batch.len(), 6);
+        let count = Variant::ALL.len();
+        assert_eq!(batch.len(), 2 * count);
         for (index, summary) in batch.iter().enumerate() {
-            assert_eq!(summary.pair, index / 3);
-            assert_eq!(summary.variant, Variant::ALL[index % 3]);
+            assert_eq!(summary.pair, index / count);
+            assert_eq!(summary.variant, Variant::ALL[index % count]);
             let (start, goal) = pairs[summary.pair];
             let single = PlanOptions {
                 variant: summary.variant,
