@@ -98,6 +98,9 @@ pub fn astar(
         if closed[cell] {
             continue;
         }
+        if expanded % 65_536 == 0 {
+            crate::cancel::check()?;
+        }
         closed[cell] = true;
         expanded += 1;
         let point = (cell % width, cell / width);

@@ -48,6 +48,7 @@ pub fn plan_many(
     let jobs: Vec<(usize, Variant)> = (0..pairs.len())
         .flat_map(|pair| variants.iter().map(move |&variant| (pair, variant)))
         .collect();
+    let token = crate::cancel::current();
     jobs.par_iter()
         .map(|&(pair, variant)| {
             let (start, goal) = pairs[pair];
@@ -55,7 +56,8 @@ pub fn plan_many(
                 variant,
                 ..*options
             };
-            let result = plan(grid, start, goal, &options)?;
+            let result =
+                crate::cancel::within(token.as_ref(), || plan(grid, start, goal, &options))?;
             Ok(PlanSummary {
                 pair,
                 variant,

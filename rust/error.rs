@@ -87,6 +87,9 @@ pub enum Error {
     /// A parameter out of its range (a cost that is not positive and finite, …).
     #[error("{0}")]
     Parameter(String),
+    /// The caller cancelled the computation ([`crate::cancel`]).
+    #[error("the computation was cancelled")]
+    Cancelled,
 }
 
 /// `a wall`, `an obstacle`, … for messages.

@@ -24,6 +24,7 @@
 pub mod astar;
 pub mod batch;
 pub mod bits;
+pub mod cancel;
 pub mod costs;
 pub mod diffusion;
 pub mod direction;

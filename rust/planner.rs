@@ -109,6 +109,7 @@ pub fn plan_observed(
         }
         observe(stage, lattice);
     });
+    crate::cancel::check()?;
     let mut stats = PhaseStats {
         enlarge_steps: done.enlarge.steps,
         enlarged_cells: done.enlarge.virtual_obstacles + done.enlarge.virtual_walls,
@@ -149,6 +150,7 @@ pub fn plan_observed(
             }
         }
     }
+    crate::cancel::check()?;
     stats.diffuse_steps = field.steps;
     timings.diffuse = clock.elapsed().as_secs_f64() - route_seconds;
 
@@ -188,10 +190,10 @@ fn timed_field_and_route(
     })
 }
 
-/// The goal-distance field alone, on the lattice of PATHP+D after `options.inflate`
-/// enlargement steps (walls and obstacles distinct, no shading: without a start no
-/// shading can be dropped), with the costs of `options`: for many starts planned to
-/// one goal. Literal mode spreads over every reachable cell.
+/// The goal-distance field alone, on the lattice of `options.variant` after phases 1
+/// and 2 with the goal written in (no start: nothing is kept free for one, and no
+/// shading can be dropped), with the costs of `options`: for many starts planned to one
+/// goal. Literal mode spreads over every reachable cell.
 ///
 /// # Errors
 /// Those of [`Grid::lattice`] for the goal, and [`Error::Parameter`] for a bad cost.
@@ -202,8 +204,11 @@ pub fn goal_distance(
 ) -> Result<DistanceField, Error> {
     let mut lattice = grid.lattice(None, Some(goal))?;
     let diffusion = options.diffusion_options(None)?;
-    Variant::PathpD.preprocess(&mut lattice, options.inflate);
-    diffuse_goal_distance(&lattice, &diffusion)
+    options.variant.preprocess(&mut lattice, options.inflate);
+    crate::cancel::check()?;
+    let field = diffuse_goal_distance(&lattice, &diffusion)?;
+    crate::cancel::check()?;
+    Ok(field)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! Phase 4 (docs/model.md §5): the route descends the goal distance from the start to the goal.
 
-use crate::diffusion::{DiffusionOptions, DistanceField};
+use crate::diffusion::{DiffusionOptions, DistanceField, Levels};
 use crate::direction::Direction;
 use crate::lattice::{Lattice, Point};
 
@@ -29,14 +29,17 @@ impl AsRef<[Point]> for Route {
     }
 }
 
-/// Relative tolerance for equal GDs: Dijkstra sums of irrational costs may differ in
-/// the last bits along paths of equal cost.
-const RELATIVE_TOLERANCE: f64 = 1e-9;
-
 /// Walks from the lattice's start to its goal, each step to the neighbour that lies on
 /// a cheapest path (literal mode: any neighbour with a lower GD) with the lowest GD,
 /// then the smallest Euclidean distance to the goal, then the first in the order
 /// NW, W, SW, N, S, NE, E, SE. `None` when the start has no GD.
+///
+/// Goal distances are compared in the units the field was built in ([`Levels`]): the
+/// wave's integer ticks, exactly, when the costs have a small integer ratio, so the walk
+/// is exact at any positive finite costs. Every step goes to a strictly lower GD, so the
+/// walk ends. Should rounding leave no neighbour on a cheapest path (sums of costs of
+/// very different sizes), the walk takes the lower neighbour that the rule comes
+/// nearest to.
 ///
 /// ```
 /// use caplan::{diffuse_goal_distance, extract_route, DiffusionOptions, Lattice};
@@ -55,47 +58,58 @@ pub fn extract_route(
     if !field.get(start.0, start.1).is_finite() {
         return None;
     }
+    let levels = Levels::of(options.costs);
     let mut cells = vec![start];
     let mut current = start;
-    // A GD strictly decreases along the route, so it visits each cell at most once.
+    // The GD strictly decreases along the route, so it visits each cell at most once.
     let limit = lattice.width() * lattice.height();
     while current != goal {
         if cells.len() > limit {
-            debug_assert!(false, "route longer than the lattice");
             return None;
         }
-        let here = field.get(current.0, current.1);
-        let tolerance = RELATIVE_TOLERANCE * here.max(1.0);
+        let here = levels.level(field.get(current.0, current.1));
+        // (cell, level, squared distance to the goal) of the best candidate, and of
+        // the nearest to the cheapest-path rule among the lower neighbours.
         let mut best: Option<(Point, f64, usize)> = None;
+        let mut nearest: Option<(Point, f64)> = None;
         for dir in TIE_ORDER {
             let Some(next) = lattice.step(current, dir, options.corner_cutting) else {
                 continue;
             };
-            let there = field.get(next.0, next.1);
-            if !there.is_finite() {
+            let value = field.get(next.0, next.1);
+            if !value.is_finite() {
                 continue;
             }
-            let descends = if options.literal {
-                there < here
-            } else {
-                (there + options.cost(dir) - here).abs() <= tolerance
-            };
-            if !descends {
+            let there = levels.level(value);
+            if there >= here || levels.same(there, here) {
+                continue;
+            }
+            let through = there + levels.level(options.cost(dir));
+            if !nearest.is_some_and(|(_, gap)| (through - here).abs() >= gap) {
+                nearest = Some((next, (through - here).abs()));
+            }
+            if !options.literal && !levels.same(through, here) {
                 continue;
             }
             let to_goal = squared_distance(next, goal);
             let better = match best {
                 None => true,
-                Some((_, best_gd, best_to_goal)) => {
-                    there < best_gd - tolerance
-                        || ((there - best_gd).abs() <= tolerance && to_goal < best_to_goal)
+                Some((_, best_level, best_to_goal)) => {
+                    if levels.same(there, best_level) {
+                        to_goal < best_to_goal
+                    } else {
+                        there < best_level
+                    }
                 }
             };
             if better {
                 best = Some((next, there, to_goal));
             }
         }
-        let (next, _, _) = best?;
+        let next = match (best, nearest) {
+            (Some((next, _, _)), _) | (None, Some((next, _))) => next,
+            (None, None) => return None,
+        };
         cells.push(next);
         current = next;
     }

@@ -1,6 +1,7 @@
 //! Frames of a plan for animations: the lattice after each enlargement and ECR step,
 //! the diffusion wave, and the route being built, as the paper's figures show them.
 
+use crate::diffusion::Levels;
 use crate::direction::Direction;
 use crate::error::Error;
 use crate::grid::Grid;
@@ -88,9 +89,11 @@ fn wave_frames(result: &Plan, options: &PlanOptions, limit: usize) -> Vec<Frame>
     let lattice = &result.lattice;
     let field = &result.field;
     let (width, height) = (lattice.width(), lattice.height());
-    let lateral_cost = options.costs().map_or(1.0, |costs| costs.lateral());
+    let costs = options.costs().unwrap_or_default();
+    let levels = Levels::of(costs);
+    let lateral_step = levels.level(costs.lateral());
     let literal = options.diffusion == Diffusion::Literal;
-    let steps = diffusion_steps(result, options);
+    let steps = diffusion_steps(result, options, &levels);
     let last = steps
         .iter()
         .copied()
@@ -111,11 +114,11 @@ fn wave_frames(result: &Plan, options: &PlanOptions, limit: usize) -> Vec<Frame>
                 lattice
                     .step((x, y), dir, options.corner_cutting)
                     .is_some_and(|(nx, ny)| {
-                        let there = field.get(nx, ny);
+                        let there = levels.level(field.get(nx, ny));
                         if literal {
                             steps[ny * width + nx] < steps[cell]
                         } else {
-                            (there + lateral_cost - here).abs() <= 1e-9 * here.max(1.0)
+                            levels.same(there + lateral_step, levels.level(here))
                         }
                     })
             });
@@ -152,7 +155,7 @@ fn wave_frames(result: &Plan, options: &PlanOptions, limit: usize) -> Vec<Frame>
 
 /// The diffusion step of every cell with a GD (`usize::MAX` for the others): the ring
 /// in literal mode, the rank of its distinct GD value in exact mode.
-fn diffusion_steps(result: &Plan, options: &PlanOptions) -> Vec<usize> {
+fn diffusion_steps(result: &Plan, options: &PlanOptions, levels: &Levels) -> Vec<usize> {
     let lattice = &result.lattice;
     let field = &result.field;
     let width = lattice.width();
@@ -182,13 +185,13 @@ fn diffusion_steps(result: &Plan, options: &PlanOptions) -> Vec<usize> {
         .collect();
     order.sort_by(|&a, &b| field.values()[a].total_cmp(&field.values()[b]));
     let mut rank = 0;
-    let mut previous = f64::NAN;
+    let mut previous = None;
     for cell in order {
-        let value = field.values()[cell];
-        if !previous.is_nan() && value > previous + 1e-9 * previous.max(1.0) {
+        let level = levels.level(field.values()[cell]);
+        if previous.is_some_and(|previous| !levels.same(level, previous)) {
             rank += 1;
         }
-        previous = value;
+        previous = Some(level);
         steps[cell] = rank;
     }
     steps

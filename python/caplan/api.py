@@ -283,10 +283,11 @@ def goal_distance(
     """Return the goal-distance field alone, without planning a route.
 
     Useful to plan many starts to one goal: the route from any start descends this
-    field. Walls and obstacles are distinct and nothing is shaded (as PATHP+D); the
-    costs are the options' (1/1.5 by default). Unlike :func:`plan`, the map is not
-    enlarged unless asked: without ``options``, ``inflate`` is 0. Literal diffusion
-    here spreads over every reachable cell.
+    field. It is the field on the lattice of the options' variant after phases 1 and 2
+    with only the goal written in, with the options' costs. Without ``options`` the
+    defaults are those of PATHP+D on the map as it is: ``PlanOptions("PATHP+D",
+    inflate=0)`` (walls and obstacles distinct, costs 1/1.5, no enlargement, no
+    shading). Literal diffusion here spreads over every reachable cell.
 
     Returns
     -------
@@ -300,7 +301,8 @@ def goal_distance(
     array([[0. , 1. , 2. ],
            [1. , 1.5, 2.5]])
     """
-    chosen = plan_options(PlanOptions(inflate=0) if options is None else options, **fields)
+    base = PlanOptions("PATHP+D", inflate=0) if options is None else options
+    chosen = plan_options(base, **fields)
     return _core.goal_distance(as_grid(grid), as_point("goal", goal), chosen)
 
 

@@ -22,6 +22,10 @@ Pair = tuple[tuple[int, int], tuple[int, int]]
 #: Pairs planned per call into the core; the progress callback fires between calls.
 CHUNK_PAIRS = 16
 
+#: The most random pairs one comparison draws (the paper draws 50; the largest Moving AI
+#: scenario sets hold about 12,000).
+MAX_PAIRS = 100_000
+
 
 @dataclass(frozen=True)
 class Run:
@@ -266,8 +270,8 @@ def compare(
         return Comparison(names, runs, settings)
 
     wanted = operator.index(pairs)
-    if wanted < 1:
-        raise ParameterError(f"pairs must be at least 1, not {pairs}")
+    if not 1 <= wanted <= MAX_PAIRS:
+        raise ParameterError(f"pairs must be from 1 to {MAX_PAIRS:,}, not {pairs}")
     candidates = candidate_cells(cells, names, chosen)
     if len(candidates) < 2:
         raise CaplanError(
@@ -283,7 +287,9 @@ def compare(
                 f"found only {len(runs)} of {wanted} random pairs with a route in every "
                 f"variant after {attempts} tries (the free cells are not connected enough)"
             )
-        batch = max(CHUNK_PAIRS, wanted - len(runs))
+        # Pairs drawn a batch at a time: a comparison without routes stops after its
+        # tries, having held no more than one batch.
+        batch = min(max(CHUNK_PAIRS, wanted - len(runs)), 64 * CHUNK_PAIRS)
         drawn = rng.integers(0, len(candidates), size=(batch, 2))
         drawn = drawn[drawn[:, 0] != drawn[:, 1]]
         batch_pairs = [

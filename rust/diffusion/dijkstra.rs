@@ -44,6 +44,9 @@ pub(super) fn dijkstra(
         if settled[cell] {
             continue;
         }
+        if levels % 65_536 == 0 && crate::cancel::requested() {
+            break;
+        }
         settled[cell] = true;
         if cost != last_level {
             levels += 1;

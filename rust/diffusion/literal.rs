@@ -34,7 +34,7 @@ pub(super) fn literal_rings(
     let start = lattice.start();
     let start_has_value =
         |values: &[f64]| start.is_some_and(|(x, y)| values[y * width + x].is_finite());
-    while !start_has_value(&values) {
+    while !start_has_value(&values) && !crate::cancel::requested() {
         // The cells the new ring will hold: open cells with a permitted neighbour in the ring.
         let mut any = false;
         for (_, words) in &ring {

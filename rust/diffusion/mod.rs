@@ -70,6 +70,52 @@ impl DistanceField {
     }
 }
 
+/// How to compare the goal distances of a field: in the wave's integer ticks when the
+/// costs have a small integer ratio (every value is then a whole number of ticks, also
+/// a literal field's to within far less than a tick), else as floats within a
+/// tolerance that stays far below the smallest step, whatever the costs' scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Levels {
+    /// Cost of one tick, when the costs have a small integer ratio.
+    unit: Option<f64>,
+    /// The cheaper of the two step costs.
+    smallest_step: f64,
+}
+
+impl Levels {
+    /// The levels of a field built with `costs`.
+    pub fn of(costs: crate::Costs) -> Levels {
+        let (lateral, diagonal) = (costs.lateral(), costs.diagonal());
+        Levels {
+            unit: tick_ratio(lateral, diagonal).map(|(ticks, _)| lateral / ticks as f64),
+            smallest_step: lateral.min(diagonal),
+        }
+    }
+
+    /// The level of a goal distance: its whole number of ticks, or the value itself.
+    #[inline]
+    pub fn level(&self, value: f64) -> f64 {
+        match self.unit {
+            Some(unit) => (value / unit).round(),
+            None => value,
+        }
+    }
+
+    /// Whether two levels are the same: exactly for ticks; for floats within
+    /// `1e-9` of their size (sums of irrational costs differ in the last bits along
+    /// paths of equal cost), never more than a quarter of the smallest step.
+    #[inline]
+    pub fn same(&self, a: f64, b: f64) -> bool {
+        match self.unit {
+            Some(_) => a == b,
+            None => {
+                let tolerance = (1e-9 * a.abs().max(b.abs())).min(0.25 * self.smallest_step);
+                (a - b).abs() <= tolerance
+            }
+        }
+    }
+}
+
 /// The lattice's goal, which every diffusion starts from.
 fn goal_of(lattice: &Lattice) -> Result<Point, Error> {
     lattice

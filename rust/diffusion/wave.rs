@@ -261,6 +261,10 @@ fn wave<const SLOTS: usize, const BATCH: usize, const LAYOUT: u8>(
     let mut last_tick = 0usize;
     let mut stop_tick = None;
     loop {
+        // A cancelled call drops its field: looking once every 64 batches costs nothing.
+        if tick % (64 * BATCH) == 0 && crate::cancel::requested() {
+            break;
+        }
         if tick + BATCH > FieldBuffer::NARROW_TICKS {
             // A wave this long (a GD of tens of thousands) needs `i32` ticks.
             field.widen();

@@ -110,9 +110,32 @@ pub fn simulate(
     goal: Point,
     options: &Options,
 ) -> Result<Run, Error> {
+    simulate_keeping(grid, (start, goal), options, MAX_SAMPLES)
+}
+
+/// The most samples a run keeps (its trajectory is thinned evenly beyond).
+pub const MAX_SAMPLES: usize = 1 << 16;
+
+/// The most samples the runs of one [`simulate_many`] keep together; each keeps at
+/// least [`MIN_SAMPLES`].
+pub const MAX_TOTAL_SAMPLES: usize = 1 << 26;
+
+/// The fewest samples a run of [`simulate_many`] keeps before thinning.
+pub const MIN_SAMPLES: usize = 1 << 12;
+
+/// The most control periods a run may last (`max_time` over the control period).
+pub const MAX_PERIODS: f64 = 1e8;
+
+/// [`simulate`] keeping at most `samples` samples.
+fn simulate_keeping(
+    grid: &Grid<'_>,
+    (start, goal): (Point, Point),
+    options: &Options,
+    samples: usize,
+) -> Result<Run, Error> {
     validate(options)?;
     let navigator = Navigator::new(grid, start, goal, options)?;
-    let mut simulation = Simulation::new(grid, goal, options, navigator);
+    let mut simulation = Simulation::new(grid, goal, options, navigator, samples);
     let outcome = simulation.run()?;
     Ok(simulation.finish(outcome))
 }
@@ -131,6 +154,8 @@ pub fn simulate_many(
     validate(options)?;
     // Checks the map, endpoints and the rest once, before any run.
     Navigator::new(grid, start, goal, options)?;
+    let token = crate::cancel::current();
+    let samples = (MAX_TOTAL_SAMPLES / seeds.len().max(1)).clamp(MIN_SAMPLES, MAX_SAMPLES);
     seeds
         .par_iter()
         .map(|&seed| {
@@ -138,7 +163,9 @@ pub fn simulate_many(
                 seed,
                 ..options.clone()
             };
-            simulate(grid, start, goal, &options)
+            crate::cancel::within(token.as_ref(), || {
+                simulate_keeping(grid, (start, goal), &options, samples)
+            })
         })
         .collect()
 }
@@ -149,6 +176,14 @@ fn validate(options: &Options) -> Result<(), Error> {
     if !(options.max_time.is_finite() && options.max_time > 0.0) {
         return Err(Error::Parameter(format!(
             "the time limit must be a positive finite number of seconds, not {}",
+            options.max_time
+        )));
+    }
+    let periods = options.max_time / options.controller.control_period;
+    if options.controller.control_period > 0.0 && periods > MAX_PERIODS {
+        return Err(Error::Parameter(format!(
+            "a time limit of {} s is {periods:.3e} control periods, over the limit of \
+             {MAX_PERIODS:.0e}; give a shorter time limit (--max-time)",
             options.max_time
         )));
     }

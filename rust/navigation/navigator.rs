@@ -93,8 +93,13 @@ pub struct Navigator {
     approached: bool,
     done: Option<Finish>,
     plans: Vec<PlanRecord>,
+    /// Plans made, the first included (the records stop at [`MAX_PLAN_RECORDS`]).
+    plan_count: usize,
     planned: Option<Metrics>,
 }
+
+/// The most plans a navigator keeps the record of (each holds a route).
+pub const MAX_PLAN_RECORDS: usize = 4096;
 
 impl Navigator {
     /// Plans the route from `start` to `goal` on `grid` (whose cell size is the
@@ -162,11 +167,13 @@ impl Navigator {
             approached: false,
             done: None,
             plans: Vec::new(),
+            plan_count: 0,
             planned: None,
         };
         match &options.route {
             Some(route) => {
                 navigator.follow(route.clone());
+                navigator.plan_count = 1;
                 navigator.plans.push(PlanRecord {
                     time: 0.0,
                     moves: 0,
@@ -311,6 +318,11 @@ impl Navigator {
         if self.plans.is_empty() {
             self.planned = result.metrics;
         }
+        self.plan_count += 1;
+        if self.plans.len() == MAX_PLAN_RECORDS {
+            self.follow(route.cells);
+            return Ok(true);
+        }
         self.plans.push(PlanRecord {
             time,
             moves: self.moves,
@@ -366,7 +378,12 @@ impl Navigator {
         self.driver.rotations
     }
 
-    /// Every plan so far, the first one first.
+    /// Plans made so far, the first one included.
+    pub fn plan_count(&self) -> usize {
+        self.plan_count
+    }
+
+    /// Every plan so far, the first one first (at most [`MAX_PLAN_RECORDS`]).
     pub fn plans(&self) -> &[PlanRecord] {
         &self.plans
     }

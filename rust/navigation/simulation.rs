@@ -12,9 +12,67 @@ use crate::error::Error;
 use crate::grid::Grid;
 use crate::lattice::Point;
 
+/// The most fixes and contacts a run records (the summary counts them all).
+const MAX_EVENTS: usize = 1 << 16;
+
 /// Longest stretch a wheel rolls in one physics sub-step, metres: collisions are
 /// checked at least this finely.
 const SUBSTEP: f64 = 0.0005;
+
+/// The samples of a run, at most `cap` of them (one per control period until then)
+/// and the state at the end: when full, every other one is dropped and from then on
+/// only every `stride`-th period is kept, so memory stays bounded however long the run
+/// lasts.
+struct Trajectory {
+    samples: Vec<Sample>,
+    cap: usize,
+    stride: u64,
+    periods: u64,
+}
+
+impl Trajectory {
+    fn new(cap: usize) -> Trajectory {
+        Trajectory {
+            samples: Vec::new(),
+            cap: cap.max(2),
+            stride: 1,
+            periods: 0,
+        }
+    }
+
+    /// The sample of the next period, kept if its period is on the stride.
+    fn push(&mut self, sample: Sample) {
+        if self.periods % self.stride == 0 {
+            if self.samples.len() == self.cap {
+                // Kept samples are periods 0, s, 2s, …: the even ones are those of 2s.
+                let mut index = 0;
+                self.samples.retain(|_| {
+                    index += 1;
+                    index % 2 == 1
+                });
+                self.stride *= 2;
+            }
+            if self.periods % self.stride == 0 {
+                self.samples.push(sample);
+            }
+        }
+        self.periods += 1;
+    }
+
+    /// Marks the last kept sample as touching: it stands for the periods until the
+    /// next one.
+    fn touched(&mut self) {
+        if let Some(sample) = self.samples.last_mut() {
+            sample.touching = true;
+        }
+    }
+
+    /// The samples with `last`, the state at the end, after them.
+    fn finish(mut self, last: Sample) -> Vec<Sample> {
+        self.samples.push(last);
+        self.samples
+    }
+}
 
 /// The world's side of a run in progress: the true pose, the wheels, the walls, the
 /// camera, and the record.
@@ -30,7 +88,9 @@ pub(super) struct Simulation<'a> {
     navigator: Navigator,
     touching: bool,
     time: f64,
-    samples: Vec<Sample>,
+    trajectory: Trajectory,
+    /// Periods sampled for the summary (all of them, whatever the trajectory keeps).
+    periods: u64,
     fixes: Vec<Fix>,
     contacts: Vec<Contact>,
     summary: Summary,
@@ -40,11 +100,13 @@ pub(super) struct Simulation<'a> {
 }
 
 impl<'a> Simulation<'a> {
+    /// The run of `navigator` on `grid`, keeping at most `samples` samples.
     pub(super) fn new(
         grid: &Grid<'_>,
         goal: Point,
         options: &'a Options,
         navigator: Navigator,
+        samples: usize,
     ) -> Simulation<'a> {
         let robot = options.robot;
         let mut streams = Streams::new(options.seed);
@@ -71,7 +133,8 @@ impl<'a> Simulation<'a> {
             navigator,
             touching: false,
             time: 0.0,
-            samples: Vec::new(),
+            trajectory: Trajectory::new(samples),
+            periods: 0,
             fixes: Vec::new(),
             contacts: Vec::new(),
             summary: Summary::default(),
@@ -89,6 +152,7 @@ impl<'a> Simulation<'a> {
         let period = self.options.controller.control_period;
         let mut period_index: u64 = 0;
         loop {
+            crate::cancel::check()?;
             self.time = period_index as f64 * period;
             if self.time > self.options.max_time {
                 return Ok(Outcome::Timeout);
@@ -142,12 +206,14 @@ impl<'a> Simulation<'a> {
             y: self.pose.y + noise.camera_position * camera.normal(),
             theta: self.pose.theta + noise.camera_heading * camera.normal(),
         };
-        self.fixes.push(Fix {
-            time: self.time,
-            pose: self.pose,
-            measured,
-            cell: self.world.cell_of(measured.x, measured.y),
-        });
+        if self.fixes.len() < MAX_EVENTS {
+            self.fixes.push(Fix {
+                time: self.time,
+                pose: self.pose,
+                measured,
+                cell: self.world.cell_of(measured.x, measured.y),
+            });
+        }
         measured
     }
 
@@ -176,6 +242,9 @@ impl<'a> Simulation<'a> {
     fn record_contact(&mut self, time: f64, cell: (i64, i64)) {
         self.summary.contacts += 1;
         self.summary.first_contact.get_or_insert(time);
+        if self.contacts.len() == MAX_EVENTS {
+            return;
+        }
         self.contacts.push(Contact {
             time,
             position: (self.pose.x, self.pose.y),
@@ -185,6 +254,14 @@ impl<'a> Simulation<'a> {
 
     /// Records the state at the start of a period with the command that follows.
     fn sample(&mut self, command: Command) {
+        let sample = self.state(command);
+        self.trajectory.push(sample);
+    }
+
+    /// The state at the start of a period with the command that follows, its
+    /// deviation and drift added to the summary.
+    fn state(&mut self, command: Command) -> Sample {
+        self.periods += 1;
         let estimate = self.navigator.estimate();
         let deviation = distance_to_polyline((self.pose.x, self.pose.y), self.navigator.polyline());
         self.deviation_sum += deviation;
@@ -195,14 +272,14 @@ impl<'a> Simulation<'a> {
             .to_degrees();
         self.summary.drift_max = self.summary.drift_max.max(drift);
         self.summary.heading_drift_max = self.summary.heading_drift_max.max(heading_drift);
-        self.samples.push(Sample {
+        Sample {
             time: self.time,
             pose: self.pose,
             estimate,
             wheels: [command.left, command.right],
             phase: command.phase,
             touching: false,
-        });
+        }
     }
 
     /// One control period of physics: the wheels turn at the commanded speeds, their
@@ -249,8 +326,8 @@ impl<'a> Simulation<'a> {
         }
         self.shafts[0] += left;
         self.shafts[1] += right;
-        if let Some(sample) = self.samples.last_mut() {
-            sample.touching = touched_now;
+        if touched_now {
+            self.trajectory.touched();
         }
         match command.phase {
             Phase::Turn => {
@@ -263,7 +340,7 @@ impl<'a> Simulation<'a> {
     }
 
     pub(super) fn finish(mut self, outcome: Outcome) -> Run {
-        self.sample(Command {
+        let last = self.state(Command {
             left: 0.0,
             right: 0.0,
             phase: Phase::Idle,
@@ -273,8 +350,8 @@ impl<'a> Simulation<'a> {
         summary.travel_time = self.time;
         summary.rotations = self.navigator.rotations();
         summary.moves = self.navigator.moves();
-        summary.plans = self.navigator.plans().len();
-        summary.deviation_mean = self.deviation_sum / self.samples.len() as f64;
+        summary.plans = self.navigator.plan_count();
+        summary.deviation_mean = self.deviation_sum / self.periods as f64;
         let (goal_x, goal_y) = centre(self.goal, self.world.cell_size());
         summary.final_error = (self.pose.x - goal_x).hypot(self.pose.y - goal_y);
         summary.drift_final = estimate.distance(&self.pose);
@@ -284,7 +361,7 @@ impl<'a> Simulation<'a> {
         Run {
             outcome,
             seed: self.options.seed,
-            samples: self.samples,
+            samples: self.trajectory.finish(last),
             plans: self.navigator.plans().to_vec(),
             planned: self.navigator.planned(),
             fixes: self.fixes,

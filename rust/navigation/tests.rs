@@ -213,3 +213,40 @@ fn polyline_distance_measures_the_nearest_segment() {
     assert!((distance_to_polyline((1.3, 0.5), &line) - 0.3).abs() < 1e-12);
     assert!((distance_to_polyline((-1.0, 0.0), &line) - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn a_long_run_keeps_a_thinned_trajectory_and_the_same_summary() {
+    let (width, height, cells) = room();
+    let grid = e3_grid(width, height, &cells);
+    let options = Options {
+        seed: 3,
+        ..Options::default()
+    };
+    let whole = simulate_keeping(&grid, ((2, 2), (13, 8)), &options, MAX_SAMPLES).unwrap();
+    let thinned = simulate_keeping(&grid, ((2, 2), (13, 8)), &options, 8).unwrap();
+    assert!(whole.samples.len() > 64, "{}", whole.samples.len());
+    assert!(thinned.samples.len() <= 8 + 1);
+    assert_eq!(thinned.summary, whole.summary);
+    assert_eq!(thinned.samples.first(), whole.samples.first());
+    assert_eq!(thinned.samples.last(), whole.samples.last());
+    let stride = whole.samples.len().div_ceil(8);
+    for pair in thinned.samples.windows(2) {
+        assert!(pair[0].time < pair[1].time);
+    }
+    assert!(thinned.samples.len() >= whole.samples.len() / stride / 2);
+    // Every kept sample but the last is the whole run's sample of its period.
+    for sample in &thinned.samples[..thinned.samples.len() - 1] {
+        assert!(whole.samples.contains(sample));
+    }
+}
+
+#[test]
+fn time_limits_beyond_the_period_limit_are_refused() {
+    let (width, height, cells) = room();
+    let options = Options {
+        max_time: 1e9,
+        ..Options::default()
+    };
+    let error = simulate(&e3_grid(width, height, &cells), (2, 2), (13, 8), &options).unwrap_err();
+    assert!(error.to_string().contains("--max-time"), "{error}");
+}

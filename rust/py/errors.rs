@@ -2,7 +2,7 @@
 
 use crate::error::Error;
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::PyErr;
 
 create_exception!(
@@ -40,6 +40,7 @@ impl From<Error> for PyErr {
             }
             Error::OutOfBounds { .. } | Error::Blocked { .. } => EndpointError::new_err(message),
             Error::UnknownVariant { .. } | Error::Parameter(_) => ParameterError::new_err(message),
+            Error::Cancelled => PyKeyboardInterrupt::new_err(message),
         }
     }
 }

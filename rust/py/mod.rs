@@ -1,6 +1,7 @@
 //! The compiled module `caplan._core`: thin wrappers over the pure Rust functions.
 
 mod convert;
+mod detach;
 mod errors;
 mod navigation;
 mod options;

@@ -2,6 +2,7 @@
 //! `goal_distance`, `border_walls`, the variant table, and the result classes.
 
 use super::convert::{array_2d, endpoints, point, points_array, Cells};
+use super::detach::{detach, LONG_FROM_CELLS};
 use super::options::PyPlanOptions;
 use crate::error::Endpoint;
 use crate::metrics::Metrics;
@@ -259,7 +260,10 @@ fn py_plan(
     let map = cells.grid(cell_size)?;
     let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
-    let result = py.detach(|| planner::plan(&map, endpoints.0, endpoints.1, &options))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let result = detach(py, long, || {
+        planner::plan(&map, endpoints.0, endpoints.1, &options)
+    })?;
     plan_result(py, endpoints, result)
 }
 
@@ -281,8 +285,10 @@ fn py_trace<'py>(
     let map = cells.grid(cell_size)?;
     let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
-    let (result, frames) =
-        py.detach(|| trace::trace_plan(&map, endpoints, &options, max_frames))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let (result, frames) = detach(py, long, || {
+        trace::trace_plan(&map, endpoints, &options, max_frames)
+    })?;
     let labels = frames.iter().map(|frame| frame.label.clone()).collect();
     let count = frames.len();
     let (width, height) = cells.shape();
@@ -310,7 +316,10 @@ fn py_astar(
     let map = cells.grid(cell_size)?;
     let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
-    let found = py.detach(|| astar::astar(&map, endpoints.0, endpoints.1, &options))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let found = detach(py, long, || {
+        astar::astar(&map, endpoints.0, endpoints.1, &options)
+    })?;
     let stats = PhaseStats {
         enlarge_steps: options.inflate,
         diffuse_steps: found.expanded,
@@ -362,7 +371,9 @@ fn py_plan_many<'py>(
         })
         .collect::<PyResult<Vec<_>>>()?;
     let options = options.inner;
-    let summaries = py.detach(|| batch::plan_many(&map, &pairs, &variants, &options))?;
+    let summaries = detach(py, true, || {
+        batch::plan_many(&map, &pairs, &variants, &options)
+    })?;
     summaries
         .into_iter()
         .map(|summary| {
@@ -402,7 +413,7 @@ fn py_preprocess<'py>(
 }
 
 /// The float64 `[y, x]` goal-distance field to `goal` (`inf` where unreachable) on the
-/// lattice of PATHP+D, with the costs of `options`.
+/// lattice of `options.variant` after phases 1 and 2, with the costs of `options`.
 #[pyfunction]
 #[pyo3(name = "goal_distance")]
 fn py_goal_distance<'py>(
@@ -415,7 +426,8 @@ fn py_goal_distance<'py>(
     let map = cells.grid(None)?;
     let goal = point(Endpoint::Goal, goal, &map)?;
     let options = options.inner;
-    let field = py.detach(|| planner::goal_distance(&map, goal, &options))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let field = detach(py, long, || planner::goal_distance(&map, goal, &options))?;
     let (width, height) = cells.shape();
     Ok(array_2d(py, width, height, field.into_values()))
 }

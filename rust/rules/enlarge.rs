@@ -56,6 +56,9 @@ pub fn enlarge_observed(
     let mut new_obstacles = vec![0u64; words_per_row * height];
     let mut new_walls = vec![0u64; words_per_row * height];
     for _ in 0..steps {
+        if crate::cancel::requested() {
+            break;
+        }
         let obstacle_like = union_plane(lattice, |l, i| {
             l.obstacle.words()[i] | l.virtual_obstacle.words()[i] | l.shaded.words()[i]
         });

@@ -73,6 +73,9 @@ pub fn shade_concave_observed(
     // Each productive step shades at least one free cell, so this bound is never hit.
     let cap = lattice.width() * height + 1;
     for _ in 0..cap {
+        if crate::cancel::requested() {
+            break;
+        }
         changes.clear();
         for &index in &active {
             let (y, word) = (index / words_per_row, index % words_per_row);

@@ -5,5 +5,6 @@
 mod oracle;
 mod properties;
 mod reference;
+mod scales;
 mod spec_examples;
 mod support;

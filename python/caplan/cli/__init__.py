@@ -2,8 +2,10 @@
 :mod:`caplan.cli.common`, registered here.
 
 Exit codes: 0 success, 1 no route (``plan``) or a run that missed (``simulate``), 2 bad
-input. Every error is one line on stderr; an error that is not the input's is a bug,
-reported as one (the traceback with ``CAPLAN_DEBUG=1``).
+input, 130 after Ctrl-C (the core stops within a fraction of a second), 141 when stdout
+was closed (``caplan plan ... | head``). Every error is one line on stderr; an error
+that is not the input's is a bug, reported as one (exit 1; the traceback with
+``CAPLAN_DEBUG=1``).
 """
 
 from __future__ import annotations
@@ -21,6 +23,10 @@ from caplan.cli import bench, compare, navigation, plan, render, reproduce
 
 #: Exit code of an internal error (a bug): the one-line message asks for a report.
 INTERNAL_ERROR = 1
+#: Exit code after Ctrl-C (128 + SIGINT), as shells give.
+INTERRUPTED = 130
+#: Exit code when stdout was closed (128 + SIGPIPE), as shell tools give.
+BROKEN_PIPE = 141
 
 
 class CaplanGroup(click.Group):
@@ -46,6 +52,15 @@ class CaplanGroup(click.Group):
             sys.exit(error.exit_code)
         except SystemExit:
             raise
+        except KeyboardInterrupt:
+            click.echo("caplan: interrupted", err=True)
+            sys.exit(INTERRUPTED)
+        except BrokenPipeError:
+            # The reader went away: end quietly, as shell tools do, without a second
+            # error when Python flushes stdout at exit.
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            sys.exit(BROKEN_PIPE)
         except Exception as error:
             if os.environ.get("CAPLAN_DEBUG") == "1":
                 traceback.print_exc()

@@ -7,19 +7,17 @@ allocated: a bad value is one line on stderr naming its limit, and exit code 2.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 import click
-from rich.markup import escape
 from rich.table import Table
 
 from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
 from caplan.bench.timing import format_ms
-from caplan.cli.common import command, say, stderr, stdout
+from caplan.cli.common import command, print_json, say, stderr, stdout
 from caplan.io import DEFAULT_MAX_CELLS
 
 #: The largest room map (cells a side): the largest map the other commands load.
@@ -108,7 +106,7 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
             table.add_row(row.map, row.tool, median, spread, peak, mark)
         stdout.print(table)
         for note in dict.fromkeys(notes):
-            stdout.print(f"  [dim]{escape(note)}[/dim]")
+            stdout.print(f"  {note}", style="dim")
     ratios = data["ratios"]
     if ratios:
         table = Table(title="caplan against the fastest peer (x faster)")
@@ -202,10 +200,10 @@ def bench(
         seed,
         tasks,
         memory=not no_memory,
-        progress=lambda what: stderr.print(f"[dim]{escape(what)}[/dim]"),
+        progress=lambda what: stderr.print(what, style="dim"),
     )
     data = report.as_dict()
     if as_json:
-        click.echo(json.dumps(data, indent=2))
+        print_json(data, indent=2)
         return
     _print_tables(report, data, tasks)

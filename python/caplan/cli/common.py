@@ -9,21 +9,25 @@ from __future__ import annotations
 
 import functools
 import inspect
+import json
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
 import click
+import numpy as np
 from rich.console import Console
-from rich.markup import escape
 
 import caplan
-from caplan import output
+from caplan import output, render
 from caplan.errors import CaplanError
 from caplan.io import DEFAULT_MAX_CELLS, MapData, load_map
 
-stdout = Console(highlight=False)
-stderr = Console(stderr=True, highlight=False)
+# No markup: what the consoles print is shown as it is (a map called `route[final].png`
+# keeps its brackets).
+stdout = Console(highlight=False, markup=False)
+stderr = Console(stderr=True, highlight=False, markup=False)
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -53,6 +57,8 @@ def guard(command: F) -> F:
             return command(*args, **kwargs)
         except FileNotFoundError as error:
             raise BadInput(f"no such file: {error.filename or error}") from None
+        except BrokenPipeError:
+            raise
         except (CaplanError, OSError) as error:
             raise BadInput(one_line(error)) from None
 
@@ -89,9 +95,28 @@ def option_group(
     return apply
 
 
+def finite(data: Any) -> Any:
+    """``data`` with every infinite or NaN float replaced by ``None`` (JSON has no
+    infinity), lists and dicts walked through; numpy scalars become Python numbers."""
+    if isinstance(data, dict):
+        return {key: finite(value) for key, value in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [finite(value) for value in data]
+    if isinstance(data, np.generic):
+        data = data.item()
+    if isinstance(data, float) and not math.isfinite(data):
+        return None
+    return data
+
+
+def print_json(data: Any, indent: int | None = None) -> None:
+    """``data`` as strict JSON on stdout (non-finite numbers as ``null``)."""
+    click.echo(json.dumps(finite(data), indent=indent, allow_nan=False))
+
+
 def say(message: str) -> None:
-    """A diagnostic on stderr, the text shown as it is (no rich markup)."""
-    stderr.print(escape(message))
+    """A diagnostic on stderr."""
+    stderr.print(message)
 
 
 def options(*decorators: Callable[[F], F]) -> Callable[[F], F]:
@@ -118,13 +143,42 @@ def parse_point(value: str | None, name: str) -> tuple[int, int] | None:
         raise BadInput(f"{name} must be X,Y with integer X and Y, not {value!r}") from None
 
 
-def check_outputs(paths: list[Path | None], overwrite: bool) -> None:
-    """Refuse, before any work, outputs that exist (without ``--overwrite``) and one
-    path given for two outputs."""
+def check_outputs(
+    paths: list[Path | None],
+    overwrite: bool,
+    *,
+    pictures: tuple[Path | None, ...] = (),
+    animations: tuple[Path | None, ...] = (),
+) -> None:
+    """Refuse, before any work, outputs that exist (without ``--overwrite``), one path
+    given for two outputs, pictures whose suffix names no format caplan writes and
+    animations not named ``.gif``."""
     try:
         output.check_new([path for path in paths if path is not None], overwrite=overwrite)
     except FileExistsError as error:
         raise BadInput(one_line(error)) from None
+    for picture in pictures:
+        if picture is not None:
+            render.picture_format(picture)
+    for animation in animations:
+        if animation is not None and animation.suffix.lower() != ".gif":
+            raise BadInput(f"an animation is written as a GIF: {animation} must end in .gif")
+
+
+#: The largest seed: numpy's generators take any non-negative int, the simulation's
+#: a 64-bit one.
+MAX_SEED = 2**64 - 1
+
+
+def seed_option(help_text: str) -> Callable[[F], F]:
+    """``--seed``: a whole number from 0 to :data:`MAX_SEED`, checked when parsed."""
+    return click.option(
+        "--seed",
+        type=click.IntRange(0, MAX_SEED),
+        default=0,
+        show_default=True,
+        help=help_text,
+    )
 
 
 def _reader(walls: str, unknown: str, max_cells: int) -> Callable[[str], MapData]:

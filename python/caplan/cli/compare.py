@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -22,11 +21,13 @@ from caplan.cli.common import (
     command,
     map_options,
     planner_options,
+    print_json,
     say,
+    seed_option,
     stderr,
     stdout,
 )
-from caplan.compare import Comparison, canonical_variants, compare
+from caplan.compare import MAX_PAIRS, Comparison, canonical_variants, compare
 from caplan.io import MapData, read_movingai_scen
 
 
@@ -122,11 +123,11 @@ def csv_text(comparisons: list[tuple[str, Comparison]]) -> str:
 @click.argument("map_files", metavar="MAP...", nargs=-1, required=True)
 @click.option(
     "--pairs",
-    type=click.IntRange(min=1),
+    type=click.IntRange(1, MAX_PAIRS),
     default=None,
     help="Random (start, goal) pairs per map [default: 50; with --scen, every scenario].",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random pairs.")
+@seed_option("Seed of the random pairs.")
 @click.option(
     "--variants",
     "variant_list",
@@ -167,7 +168,7 @@ def compare_command(
     Prints each run's distance and rotations, the totals per variant and their change
     against PATHP in percent, as the paper reports them.
     """
-    check_outputs([csv_path, plot], overwrite)
+    check_outputs([csv_path, plot], overwrite, pictures=(plot,))
     names = canonical_variants([name for name in variant_list.split(",") if name.strip()])
     if plot is not None:
         from caplan import plot as plotting
@@ -198,7 +199,7 @@ def compare_command(
         comparisons.append((str(map_file), comparison))
     if as_json:
         report = [{"map": source, **comparison.to_dict()} for source, comparison in comparisons]
-        click.echo(json.dumps(report if len(report) > 1 else report[0]))
+        print_json(report if len(report) > 1 else report[0])
     else:
         for source, comparison in comparisons:
             for table in comparison_tables(comparison, source):

@@ -5,7 +5,6 @@ Data goes to stdout, diagnostics to stderr; exit code 2 for bad input.
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -28,6 +27,7 @@ from caplan.cli.common import (
     one_line,
     option_group,
     picture_outputs,
+    print_json,
     route_inputs,
     say,
     stdout,
@@ -292,7 +292,7 @@ def simulate(
     deviation from the route, final error, odometry drift and contacts. Exit code 0
     when every run reached the goal, 1 otherwise, 2 for bad input.
     """
-    check_outputs([output, animate], overwrite)
+    check_outputs([output, animate], overwrite, pictures=(output,), animations=(animate,))
     data = read_map(map_file)
     start_point, goal_point = endpoints(data, start, goal)
     size = _cell_size(data, cell)
@@ -337,7 +337,7 @@ def simulate(
             "runs": [run.to_dict() for run in simulations],
             "spread": summary,
         }
-        click.echo(json.dumps(report))
+        print_json(report)
     else:
         where = f"{Path(map_file).name}  {options.variant}  {start_point} -> {goal_point}"
         title = f"{where}  noise {noise.lower()}, replan every {controller.replan_every}"

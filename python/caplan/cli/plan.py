@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import click
 from rich.table import Table
 
 import caplan
@@ -20,6 +18,7 @@ from caplan.cli.common import (
     map_options,
     map_summary,
     picture_outputs,
+    print_json,
     route_inputs,
     say,
     stdout,
@@ -107,7 +106,7 @@ def plan(
     MAP is a palette or greyscale image, a ROS map_server .yaml, a Moving AI .map or an
     ASCII text map. Exit code 0 with a route, 1 without one, 2 for bad input.
     """
-    check_outputs([output, animate], overwrite)
+    check_outputs([output, animate], overwrite, pictures=(output,), animations=(animate,))
     data = read_map(map_file)
     start_point, goal_point = endpoints(data, start, goal)
     if animate is not None:
@@ -131,7 +130,7 @@ def plan(
         picture = render.render_overlay(result.lattice, {result.variant: result.route})
         render.save_picture(picture, output, overwrite=overwrite)
     if as_json:
-        click.echo(json.dumps(plan_report(result, data)))
+        print_json(plan_report(result, data))
     else:
         stdout.print(metrics_table(result, data))
         stdout.print(phases_table(result))

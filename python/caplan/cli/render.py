@@ -58,14 +58,15 @@ def render_command(
     read_map: Callable[[str], MapData],
 ) -> None:
     """Draw the lattice of MAP after a phase, or its goal distance as a heat map."""
-    check_outputs([output], overwrite)
+    check_outputs([output], overwrite, pictures=(output,))
     data = read_map(map_file)
     if phase == "distance":
         goal_point = parse_point(goal, "--goal") or data.goal
         if goal_point is None:
             raise BadInput(f"{data.source}: the map has no goal; pass --goal X,Y")
+        # The field and the picture on the same lattice: the variant's, shading included.
         field = caplan.goal_distance(data.grid, goal_point, options=options)
-        lattice = caplan.preprocess(data.grid, options=options.replace(variant="PATHP+D"))
+        lattice = caplan.preprocess(data.grid, options=options)
         picture = render.render_distance(field, lattice, scale=scale)
         finite = field[np.isfinite(field)]
         say(f"goal distance from 0 to {finite.max() if finite.size else float('inf'):g}")

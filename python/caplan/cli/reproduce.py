@@ -8,7 +8,7 @@ import click
 from rich.table import Table
 
 import caplan
-from caplan.cli.common import check_outputs, command, say, stderr, stdout
+from caplan.cli.common import check_outputs, command, say, seed_option, stderr, stdout
 from caplan.cli.compare import comparison_tables
 
 
@@ -23,7 +23,7 @@ from caplan.cli.compare import comparison_tables
 @click.option(
     "--pairs", type=click.IntRange(min=1), default=50, show_default=True, help="Random pairs."
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random pairs.")
+@seed_option("Seed of the random pairs.")
 @click.option("--overwrite", is_flag=True, help="Replace an existing report in --out.")
 def reproduce_command(out: Path, pairs: int, seed: int, overwrite: bool) -> None:
     """Rerun the paper's experiments on E1, E2, E3 and write OUT/report.md.

@@ -10,6 +10,7 @@ mod navigator;
 mod run;
 
 use super::convert::{endpoints, Cells, Keywords};
+use super::detach::detach;
 use super::options::PyPlanOptions;
 use crate::error::Error;
 use crate::navigation::{self, ContactMode, Noise, Options, Slip};
@@ -165,7 +166,9 @@ fn py_simulate(
     let map = cells.grid(Some(cell_size))?;
     let (start, goal) = endpoints(&map, start, goal)?;
     let core = &options.options;
-    let runs = py.detach(|| navigation::simulate_many(&map, start, goal, core, &seeds))?;
+    let runs = detach(py, true, || {
+        navigation::simulate_many(&map, start, goal, core, &seeds)
+    })?;
     let setup = Setup {
         variant: core.plan.variant.name(),
         start,
