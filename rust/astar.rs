@@ -77,11 +77,45 @@ pub fn astar(
     let costs: Costs = options.costs()?;
     Variant::PathpD.preprocess(&mut lattice, options.inflate);
     let enlarge_seconds = clock.elapsed().as_secs_f64();
-    let (width, height) = (grid.width(), grid.height());
+    let clock = Instant::now();
+    let found = search(&lattice, costs, options.corner_cutting)?;
+    let metrics = found
+        .route
+        .as_ref()
+        .map(|route| measure(route, costs, grid.cell_size()));
+    Ok(AStarPlan {
+        lattice,
+        goal_distance: found.goal_distance,
+        route: found.route,
+        metrics,
+        expanded: found.expanded,
+        seconds: (enlarge_seconds, clock.elapsed().as_secs_f64()),
+    })
+}
+
+/// What one search found.
+#[derive(Clone, Debug)]
+pub struct Search {
+    /// Cost to the goal of every cell the search closed (`inf` elsewhere).
+    pub goal_distance: Vec<f64>,
+    /// The route, start first, or `None` when the goal is unreachable.
+    pub route: Option<Route>,
+    /// Cells expanded.
+    pub expanded: usize,
+}
+
+/// A* from the lattice's goal to its start over its traversable cells, with `costs`
+/// and the corner rule.
+///
+/// # Errors
+/// [`Error::Parameter`] when the lattice lacks a start or a goal; [`Error::Cancelled`].
+pub fn search(lattice: &Lattice, costs: Costs, corner_cutting: bool) -> Result<Search, Error> {
+    let (Some(start), Some(goal)) = (lattice.start(), lattice.goal()) else {
+        return Err(Error::Parameter("a search needs a start and a goal".into()));
+    };
+    let (width, height) = (lattice.width(), lattice.height());
     let octile =
         |from: Point, to: Point| costs.estimate(from.0.abs_diff(to.0), from.1.abs_diff(to.1));
-
-    let clock = Instant::now();
     let mut g = vec![f64::INFINITY; width * height];
     let mut closed = vec![false; width * height];
     let mut towards_goal = vec![usize::MAX; width * height];
@@ -108,12 +142,11 @@ pub fn astar(
             break;
         }
         for dir in Direction::RING {
-            let Some(next) = lattice.step(point, dir, options.corner_cutting) else {
+            let Some(next) = lattice.step(point, dir, corner_cutting) else {
                 continue;
             };
             let next_cell = index(next);
-            let step = costs.of(dir);
-            let candidate = cost + step;
+            let candidate = cost + costs.of(dir);
             if !closed[next_cell] && candidate < g[next_cell] {
                 g[next_cell] = candidate;
                 towards_goal[next_cell] = cell;
@@ -134,21 +167,15 @@ pub fn astar(
         }
         Route { cells }
     });
-    let metrics = route
-        .as_ref()
-        .map(|route| measure(route, costs, grid.cell_size()));
     let goal_distance = g
         .iter()
         .zip(&closed)
         .map(|(&value, &done)| if done { value } else { f64::INFINITY })
         .collect();
-    Ok(AStarPlan {
-        lattice,
+    Ok(Search {
         goal_distance,
         route,
-        metrics,
         expanded,
-        seconds: (enlarge_seconds, clock.elapsed().as_secs_f64()),
     })
 }
 

@@ -2,6 +2,7 @@
 //! (phase 3) and the route with its metrics (phase 4), with the shading dropped when it
 //! cuts the goal off (docs/model.md §3).
 
+use crate::astar::search;
 use crate::diffusion::bounded::{field_and_route, BOUNDED_FROM_CELLS};
 use crate::diffusion::{diffuse_goal_distance, DiffusionOptions, DistanceField};
 use crate::error::Error;
@@ -174,7 +175,10 @@ pub fn plan_observed(
 }
 
 /// [`field_and_route`] with the routes extracted by [`extract_route`], adding the
-/// seconds spent extracting them to `route_seconds`.
+/// seconds spent extracting them to `route_seconds`. Where the walk finds no route
+/// though the start has a GD (costs so unlike that their sums lose the smaller one,
+/// K_D / K_L beyond about 1e15, leave plateaus of equal goal distances), the route of
+/// an A* search with the same costs stands in (docs/model.md §5).
 fn timed_field_and_route(
     lattice: &Lattice,
     diffusion: &DiffusionOptions,
@@ -184,7 +188,12 @@ fn timed_field_and_route(
 ) -> Result<(DistanceField, Option<Route>), Error> {
     field_and_route(lattice, diffusion, start, bounded_from_cells, |field| {
         let clock = Instant::now();
-        let route = extract_route(lattice, field, diffusion);
+        let mut route = extract_route(lattice, field, diffusion);
+        if route.is_none() && field.get(start.0, start.1).is_finite() {
+            route = search(lattice, diffusion.costs, diffusion.corner_cutting)
+                .ok()
+                .and_then(|found| found.route);
+        }
         *route_seconds += clock.elapsed().as_secs_f64();
         route
     })

@@ -321,6 +321,11 @@ def export_webots(
             f"the control period must be a multiple of {BASIC_TIME_STEP_MS} ms for Webots, "
             f"not {step_ms:g} ms"
         )
+    for text in (name, source):
+        try:
+            text.encode("utf-8")
+        except UnicodeEncodeError:
+            raise ParameterError(f"{text!r} is not UTF-8 text: rename the map") from None
     if not name or any(character in name for character in '/\\:"'):
         raise ParameterError(f"name must be a plain file name, not {name!r}")
     chosen = plan_options(options, **fields)

@@ -29,8 +29,24 @@ INTERRUPTED = 130
 BROKEN_PIPE = 141
 
 
+class _Interrupted(Exception):
+    """Ctrl-C, carried past click (which would turn it into an ``Abort``)."""
+
+
+class _ClosedPipe(Exception):
+    """A closed stdout, carried past click (which would exit 1 itself)."""
+
+
 class CaplanGroup(click.Group):
     """The command group: click's own errors become one line, and a bug says so."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            raise _Interrupted from None
+        except BrokenPipeError:
+            raise _ClosedPipe from None
 
     def main(
         self,
@@ -52,10 +68,10 @@ class CaplanGroup(click.Group):
             sys.exit(error.exit_code)
         except SystemExit:
             raise
-        except KeyboardInterrupt:
+        except (_Interrupted, KeyboardInterrupt, click.exceptions.Abort):
             click.echo("caplan: interrupted", err=True)
             sys.exit(INTERRUPTED)
-        except BrokenPipeError:
+        except (_ClosedPipe, BrokenPipeError):
             # The reader went away: end quietly, as shell tools do, without a second
             # error when Python flushes stdout at exit.
             devnull = os.open(os.devnull, os.O_WRONLY)

@@ -24,10 +24,21 @@ from caplan import output, render
 from caplan.errors import CaplanError
 from caplan.io import DEFAULT_MAX_CELLS, MapData, load_map
 
-# No markup: what the consoles print is shown as it is (a map called `route[final].png`
-# keeps its brackets).
-stdout = Console(highlight=False, markup=False)
-stderr = Console(stderr=True, highlight=False, markup=False)
+
+class _Console(Console):
+    """rich's console, without markup (what is printed is shown as it is: a map called
+    ``route[final].png`` keeps its brackets), and leaving a closed pipe to the command
+    group (rich would exit 1 itself)."""
+
+    def __init__(self, **options: Any) -> None:
+        super().__init__(highlight=False, markup=False, **options)
+
+    def on_broken_pipe(self) -> None:
+        raise BrokenPipeError
+
+
+stdout = _Console()
+stderr = _Console(stderr=True)
 
 F = TypeVar("F", bound=Callable[..., Any])
 
