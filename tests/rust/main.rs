@@ -2,6 +2,7 @@
 //! specification, properties that the bitboard kernels equal it on random lattices,
 //! an independent Dijkstra oracle, and the specification's worked examples.
 
+mod fuzz;
 mod oracle;
 mod properties;
 mod reference;

@@ -35,9 +35,10 @@ impl Ord for Entry {
     }
 }
 
-/// Cheapest-path costs to the goal of every cell (`inf` where unreachable), moves of
-/// cost `lateral` and `diagonal`, the Moving AI rule when corners may not be cut.
-fn dijkstra(case: &Case, (lateral, diagonal): (f64, f64), corner_cutting: bool) -> Vec<f64> {
+/// Cheapest-path costs to the goal of every cell of `case` (`inf` where unreachable),
+/// moves of cost `lateral` and `diagonal`, the Moving AI rule when corners may not be
+/// cut.
+pub fn dijkstra(case: &Case, (lateral, diagonal): (f64, f64), corner_cutting: bool) -> Vec<f64> {
     let (width, height) = (case.width, case.height);
     let mut costs = vec![f64::INFINITY; width * height];
     let goal = case.goal().expect("goal placed");
@@ -72,7 +73,7 @@ fn dijkstra(case: &Case, (lateral, diagonal): (f64, f64), corner_cutting: bool) 
 
 /// K_L log-uniform from 1e-12 to 1e12, and K_D / K_L from 0.3 to 3: ratios the wave
 /// takes (ticks) and ratios that need Dijkstra.
-fn scaled_costs() -> impl Strategy<Value = (f64, f64)> {
+pub fn scaled_costs() -> impl Strategy<Value = (f64, f64)> {
     let ratio = prop_oneof![
         Just(1.5),
         Just(1.0),
@@ -90,12 +91,12 @@ fn scaled_costs() -> impl Strategy<Value = (f64, f64)> {
 }
 
 /// Whether two costs agree to a relative 1e-9 (both infinite counts as agreeing).
-fn agree(a: f64, b: f64) -> bool {
+pub fn agree(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
 /// The cost of a chain of moves, checking it runs over traversable cells by moves.
-fn route_cost(case: &Case, cells: &[Point], (lateral, diagonal): (f64, f64)) -> f64 {
+pub fn route_cost(case: &Case, cells: &[Point], (lateral, diagonal): (f64, f64)) -> f64 {
     let mut cost = 0.0;
     for pair in cells.windows(2) {
         let (dx, dy) = (pair[1].0.abs_diff(pair[0].0), pair[1].1.abs_diff(pair[0].1));

@@ -17,7 +17,7 @@ import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from caplan.codes import FREE, GOAL, OBSTACLE, START, WALL
-from caplan.errors import InvalidMapError
+from caplan.errors import CaplanError, InvalidMapError
 from caplan.io.limits import check_cells
 from caplan.io.mapdata import MapData
 from caplan.io.markers import take_endpoints
@@ -78,18 +78,31 @@ def open_image(source: str, max_cells: int) -> Image.Image:
     with _without_pillow_bomb_check():
         try:
             image = Image.open(source)
+        except FileNotFoundError:
+            raise
         except UnidentifiedImageError:
             raise InvalidMapError(f"{source}: not an image the reader knows") from None
+        except Exception as error:  # pillow's parsers fail in many ways on corrupt files
+            raise InvalidMapError(f"{source}: unreadable image ({one_line(error)})") from None
         try:
             check_cells(source, image.width, image.height, max_cells)
             image.load()
-        except (OSError, SyntaxError) as error:
+        except CaplanError:
             image.close()
-            raise InvalidMapError(f"{source}: unreadable image ({error})") from None
+            raise
+        except Exception as error:  # a decoder's error on corrupt data, whatever its kind
+            image.close()
+            raise InvalidMapError(f"{source}: unreadable image ({one_line(error)})") from None
         except BaseException:
             image.close()
             raise
     return image
+
+
+def one_line(error: BaseException) -> str:
+    """The first line of an error's message, shortened, or its type."""
+    text = str(error).splitlines()[0] if str(error) else type(error).__name__
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 @contextmanager
