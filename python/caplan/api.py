@@ -11,6 +11,7 @@ images and Moving AI files. Arrays are indexed ``[y, x]``.
 
 from __future__ import annotations
 
+import math
 import operator
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -116,6 +117,51 @@ def plan_options(options: PlanOptions | None = None, /, **fields: Any) -> PlanOp
     return options.replace(**fields) if fields else options
 
 
+def inflation_for(robot_radius: float, cell_size: float) -> int:
+    """The fewest enlargement steps that keep a round robot of ``robot_radius`` metres,
+    centred in a free cell, clear of every blocked cell: the smallest ``n`` with
+    ``(n + 0.5) · cell_size ≥ robot_radius`` (docs/model.md §2: after ``n`` steps a free
+    cell is at least ``n`` cells from a blocked one).
+
+    Raises
+    ------
+    ParameterError
+        A radius or cell size that is not a positive finite number of metres.
+
+    Examples
+    --------
+    >>> inflation_for(0.3, 0.05), inflation_for(0.025, 0.05), inflation_for(0.0355, 0.07)
+    (6, 0, 1)
+    """
+    for name, value in (("robot radius", robot_radius), ("cell size", cell_size)):
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            number = math.nan
+        if not (number > 0 and math.isfinite(number)):
+            raise ParameterError(
+                f"the {name} must be a positive finite number of metres, not {value!r}"
+            )
+    steps = max(0, math.ceil(robot_radius / cell_size - 0.5 - 1e-9))
+    while (steps + 0.5) * cell_size < robot_radius * (1 - 1e-12):
+        steps += 1
+    return steps
+
+
+def with_robot_radius(
+    robot_radius: float | None, cell_size: float | None, fields: dict[str, Any]
+) -> dict[str, Any]:
+    """``fields`` (plan options by name) with the ``inflate`` of a robot radius, when one
+    is given (:func:`inflation_for`)."""
+    if robot_radius is None:
+        return fields
+    if "inflate" in fields:
+        raise ParameterError("give robot_radius or inflate, not both")
+    if cell_size is None:
+        raise ParameterError("robot_radius needs the map's cell size (cell_size=)")
+    return {**fields, "inflate": inflation_for(robot_radius, cell_size)}
+
+
 def _variant_option(variant: str | None) -> dict[str, str]:
     """``{"variant": variant}`` when one is given."""
     if variant is None:
@@ -133,6 +179,7 @@ def plan(
     *,
     options: PlanOptions | None = None,
     cell_size: float | None = None,
+    robot_radius: float | None = None,
     **fields: Any,
 ) -> PlanResult:
     """Plan a route on ``grid`` from ``start`` to ``goal`` with one variant of the model.
@@ -157,6 +204,9 @@ def plan(
         the paper's ring-by-ring wording).
     cell_size
         Metres per cell; ``metrics.length`` is then in metres (in cells when ``None``).
+    robot_radius
+        Metres: sets ``inflate`` to :func:`inflation_for` the radius and the cell size
+        (which it needs; giving ``inflate`` too is an error).
 
     Returns
     -------
@@ -188,6 +238,7 @@ def plan(
     >>> p.metrics.distance, p.metrics.rotations
     (8.0, 3)
     """
+    fields = with_robot_radius(robot_radius, cell_size, fields)
     chosen = plan_options(options, **_variant_option(variant), **fields)
     return _core.plan(
         as_grid(grid), as_point("start", start), as_point("goal", goal), chosen, cell_size
@@ -201,6 +252,7 @@ def astar(
     *,
     options: PlanOptions | None = None,
     cell_size: float | None = None,
+    robot_radius: float | None = None,
     **fields: Any,
 ) -> PlanResult:
     """Plan with an optimal 8-connected A* instead of the CA model, for comparison.
@@ -220,7 +272,7 @@ def astar(
     >>> a.metrics.cost == caplan.plan(grid, (0, 0), (9, 5), "PATHP+D", inflate=0).metrics.cost
     True
     """
-    chosen = plan_options(options, **fields)
+    chosen = plan_options(options, **with_robot_radius(robot_radius, cell_size, fields))
     return _core.astar(
         as_grid(grid), as_point("start", start), as_point("goal", goal), chosen, cell_size
     )
@@ -378,6 +430,35 @@ def border_walls(grid: Any) -> np.ndarray:
     [[1, 0, 0], [0, 0, 0], [0, 1, 0]]
     """
     return _core.border_walls(as_grid(grid))
+
+
+#: ``auto_walls`` (and ``walls="auto"``) makes internal regions walls, the largest
+#: first, until PATHP+D+S with one enlargement step shades at most this share of the
+#: free cells.
+AUTO_SHADED_SHARE = 0.10
+
+
+def auto_walls(grid: Any, *, inflate: int = 1, share: float = AUTO_SHADED_SHARE) -> np.ndarray:
+    """Return ``grid`` with walls told from obstacles as ``walls="auto"`` does
+    (docs/model.md §11): :func:`border_walls`, then, while PATHP+D+S with ``inflate``
+    enlargement steps would shade more than ``share`` of the free cells, the internal
+    blocked regions of more than ``T`` cells walls too, for the largest ``T`` that keeps
+    the shading within ``share``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> u = np.zeros((6, 9), np.uint8)
+    >>> u[1:5, 2] = u[1:5, 6] = u[4, 2:7] = 2  # a U of 11 cells shading 9 of 43
+    >>> kept = auto_walls(u, inflate=0, share=0.5)  # 21 % is within a half
+    >>> walled = auto_walls(u, inflate=0, share=0.1)  # over a tenth: the U is a wall
+    >>> int((kept == 2).sum()), int((walled == 1).sum())
+    (11, 11)
+    """
+    if not (0.0 <= share <= 1.0):
+        raise ParameterError(f"share must be from 0 to 1, not {share!r}")
+    cells, _, _ = _core.auto_walls(as_grid(grid), inflate=operator.index(inflate), share=share)
+    return cells
 
 
 def canonical_variant(name: str) -> str:

@@ -6,6 +6,7 @@ This module returns rows of data; the command line prints them. Points are ``(x,
 
 from __future__ import annotations
 
+import math
 import operator
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -14,7 +15,14 @@ from typing import Any
 import numpy as np
 
 from caplan import _core
-from caplan.api import VARIANTS, PlanOptions, as_grid, canonical_variant, plan_options
+from caplan.api import (
+    VARIANTS,
+    PlanOptions,
+    as_grid,
+    canonical_variant,
+    plan_options,
+    with_robot_radius,
+)
 from caplan.errors import CaplanError, ParameterError
 
 Pair = tuple[tuple[int, int], tuple[int, int]]
@@ -53,7 +61,9 @@ class Comparison:
 
     def totals(self) -> dict[str, dict[str, float]]:
         """Per variant, the sums of distance, rotations, turning, length and cost over
-        the runs where every variant found a route, and their count."""
+        the runs where every variant found a route, and their count; with optimal
+        lengths also the sums of ``length_cells`` and ``optimal_length`` and the
+        ``suboptimality`` of the one over the other."""
         complete = [run for run in self.runs if run.found_by_all]
         totals = {}
         for variant in self.variants:
@@ -66,6 +76,12 @@ class Comparison:
                 "length": float(sum(row["length"] for row in rows)),
                 "cost": float(sum(row["cost"] for row in rows)),
             }
+            if rows and all("optimal_length" in row for row in rows):
+                cells = float(sum(row["length_cells"] for row in rows))
+                optimal = float(sum(row["optimal_length"] for row in rows))
+                totals[variant]["length_cells"] = cells
+                totals[variant]["optimal_length"] = optimal
+                totals[variant]["suboptimality"] = _suboptimality(cells, optimal)
         return totals
 
     def change_against(self, baseline: str = "PATHP") -> dict[str, dict[str, float]] | None:
@@ -124,23 +140,51 @@ class Comparison:
         }
 
     def rows(self) -> list[dict[str, Any]]:
-        """One flat row per run and variant (for CSV and JSON)."""
+        """One flat row per run and variant (for CSV), every column of a unit named for
+        it: ``length_m`` (``length_cells`` without a cell size), ``turning_deg``;
+        ``distance`` and ``cost`` are in the planner's cost units."""
+        length = "length_cells" if self.options.get("cell_size") is None else "length_m"
         rows = []
         for run in self.runs:
             for variant in self.variants:
                 result = run.results[variant]
-                rows.append(
-                    {
-                        "run": run.index,
-                        "start_x": run.start[0],
-                        "start_y": run.start[1],
-                        "goal_x": run.goal[0],
-                        "goal_y": run.goal[1],
-                        "variant": variant,
-                        **{key: value for key, value in result.items() if key != "route"},
-                    }
-                )
+                row = {
+                    "run": run.index,
+                    "start_x": run.start[0],
+                    "start_y": run.start[1],
+                    "goal_x": run.goal[0],
+                    "goal_y": run.goal[1],
+                    "variant": variant,
+                }
+                for key, value in result.items():
+                    if key == "length":
+                        row[length] = value
+                    elif key != "route":
+                        row.setdefault(key, value)
+                rows.append(row)
         return rows
+
+
+def _suboptimality(length: float, optimal: float) -> float:
+    """How much longer than the optimal a length is, as a fraction (0.05: 5 % longer)."""
+    if optimal == 0:
+        return 0.0 if length == 0 else float("inf")
+    return float(length / optimal - 1.0)
+
+
+def _with_optimal_lengths(
+    results: list[dict[str, dict[str, Any]]], optimal_lengths: Sequence[float]
+) -> None:
+    """Give every found route of each pair the pair's published optimal length and its
+    suboptimality: its length in cells (1 a lateral move, √2 a diagonal one, the Moving
+    AI measure whatever the costs planned with) over the optimal, minus 1."""
+    for per_variant, optimal in zip(results, optimal_lengths, strict=True):
+        for result in per_variant.values():
+            if result["found"]:
+                cells = result["lateral"] + math.sqrt(2.0) * result["diagonal"]
+                result["length_cells"] = cells
+                result["optimal_length"] = float(optimal)
+                result["suboptimality"] = _suboptimality(cells, float(optimal))
 
 
 def _percent(value: float, base: float) -> float:
@@ -218,6 +262,8 @@ def compare(
     variants: Sequence[str] = VARIANTS,
     options: PlanOptions | None = None,
     cell_size: float | None = None,
+    robot_radius: float | None = None,
+    optimal_lengths: Sequence[float] | None = None,
     progress: Callable[[int], None] | None = None,
     **fields: Any,
 ) -> Comparison:
@@ -235,6 +281,12 @@ def compare(
         the most restrictive preprocessing of the variants, start ≠ goal, keeping only
         pairs with a route in every variant; or explicit ``((x, y), (x, y))`` pairs
         (e.g. from a Moving AI scenario file), all kept.
+    robot_radius
+        Metres: the enlargement of :func:`caplan.api.inflation_for` (needs ``cell_size``).
+    optimal_lengths
+        With explicit pairs, each one's optimal length in cells (a scenario's): every
+        found route then has ``optimal_length``, ``length_cells`` and ``suboptimality``
+        (its length over the optimal, minus 1), and the totals the same over the runs.
     progress
         Called with the number of pairs just planned.
 
@@ -253,22 +305,30 @@ def compare(
     """
     cells = as_grid(grid)
     names = canonical_variants(list(variants))
-    chosen = plan_options(options, **fields)
+    chosen = plan_options(options, **with_robot_radius(robot_radius, cell_size, fields))
     settings = {
         **{key: value for key, value in chosen.to_dict().items() if key != "variant"},
-        "cell_size": 1.0 if cell_size is None else float(cell_size),
+        "cell_size": None if cell_size is None else float(cell_size),
         "seed": seed,
         "variants": list(names),
     }
     if not isinstance(pairs, int):
         explicit = [((int(s[0]), int(s[1])), (int(g[0]), int(g[1]))) for s, g in pairs]
+        if optimal_lengths is not None and len(optimal_lengths) != len(explicit):
+            raise ParameterError(
+                f"optimal_lengths has {len(optimal_lengths)} values for {len(explicit)} pairs"
+            )
         results = _plan_pairs(cells, explicit, names, chosen, cell_size, progress)
+        if optimal_lengths is not None:
+            _with_optimal_lengths(results, optimal_lengths)
         runs = [
             Run(index, start, goal, result)
             for index, ((start, goal), result) in enumerate(zip(explicit, results, strict=True))
         ]
         return Comparison(names, runs, settings)
 
+    if optimal_lengths is not None:
+        raise ParameterError("optimal_lengths needs explicit pairs, not a number of them")
     wanted = operator.index(pairs)
     if not 1 <= wanted <= MAX_PAIRS:
         raise ParameterError(f"pairs must be from 1 to {MAX_PAIRS:,}, not {pairs}")

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from caplan import _core
-from caplan.api import PlanOptions, as_grid, as_point, plan_options
+from caplan.api import PlanOptions, as_grid, as_point, plan_options, with_robot_radius
 from caplan.errors import ParameterError
 
 #: Cell size of the paper's E3, metres: used when the map gives none.
@@ -159,6 +159,7 @@ def simulate(
     cell_size: float | None = None,
     seed: int = 0,
     runs: int | None = None,
+    robot_radius: float | None = None,
     **settings: Any,
 ) -> Any:
     """Simulate the robot driving from ``start`` to ``goal``, replanning as it goes.
@@ -178,6 +179,10 @@ def simulate(
     runs
         ``None`` for one run; a number for that many runs with seeds ``seed``,
         ``seed + 1``, …, simulated in parallel, returned as a list.
+    robot_radius
+        Metres: the enlargement that keeps a disc of this radius clear
+        (:func:`caplan.api.inflation_for`). Without it, and without ``inflate`` or
+        ``options``, the robot's own body decides (half its ``diameter``).
     **settings
         Those of :func:`simulation_options`: ``robot`` (default the e-puck), ``noise``
         (a :class:`Noise` or a model name, default ``"medium"``; ``"none"`` for the ideal
@@ -210,6 +215,10 @@ def simulate(
     """
     if variant is not None:
         settings["variant"] = variant
+    size = cell_size_or_default(cell_size)
+    if robot_radius is None and "inflate" not in settings and settings.get("options") is None:
+        robot_radius = (settings.get("robot") or Robot()).diameter / 2
+    settings = with_robot_radius(robot_radius, size, settings)
     count = 1 if runs is None else operator.index(runs)
     if not 1 <= count <= MAX_RUNS:
         raise ParameterError(f"runs must be from 1 to {MAX_RUNS:,}, not {runs}")
@@ -221,7 +230,7 @@ def simulate(
         as_point("start", start),
         as_point("goal", goal),
         simulation_options(**settings),
-        cell_size=cell_size_or_default(cell_size),
+        cell_size=size,
         seeds=list(range(first_seed, first_seed + count)),
     )
     return results[0] if runs is None else results

@@ -447,6 +447,30 @@ fn py_border_walls<'py>(
     Ok(array_2d(py, width, height, walls))
 }
 
+/// The map with its walls told apart: the border rule, then the largest internal
+/// regions walls until PATHP+D+S with `inflate` steps shades at most `share` of the free
+/// cells. Returns the map, the size above which internal regions became walls (`None`
+/// when the border rule sufficed) and the share shaded.
+#[pyfunction]
+#[pyo3(name = "auto_walls", signature = (grid, *, inflate = 1, share = 0.1))]
+fn py_auto_walls<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+    inflate: usize,
+    share: f64,
+) -> PyResult<(Bound<'py, PyArray2<u8>>, Option<usize>, f64)> {
+    let cells = Cells::of(&grid);
+    let map = cells.grid(None)?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let chosen = detach(py, long, || Ok(mapping::auto_walls(&map, inflate, share)))?;
+    let (width, height) = cells.shape();
+    Ok((
+        array_2d(py, width, height, chosen.cells),
+        chosen.largest_obstacle,
+        chosen.shaded,
+    ))
+}
+
 /// Each variant's definition, in the paper's order: `name`, `aliases`,
 /// `lateral_cost`, `diagonal_cost`, `shades` (runs ECR) and `merges_walls` (walls and
 /// obstacles one state).
@@ -482,6 +506,7 @@ pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(py_preprocess, module)?)?;
     module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
     module.add_function(wrap_pyfunction!(py_border_walls, module)?)?;
+    module.add_function(wrap_pyfunction!(py_auto_walls, module)?)?;
     module.add_function(wrap_pyfunction!(variant_table, module)?)?;
     module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
     module.add_class::<PyPlanResult>()?;

@@ -233,7 +233,7 @@ class TestCompare:
         map_path = write_ascii(tmp_path, ROOM)
         scen = tmp_path / "room.scen"
         scen.write_text(
-            "version 1\n0\troom.txt\t10\t6\t1\t1\t8\t4\t8.0\n0\troom.txt\t10\t6\t2\t1\t8\t1\t6\n"
+            "version 1\n0\troom.txt\t14\t10\t1\t1\t8\t4\t8.0\n0\troom.txt\t14\t10\t2\t1\t8\t1\t6\n"
         )
         result = run(runner, "compare", map_path, "--scen", scen, "--json", "--inflate", "0")
         assert result.exit_code == 0

@@ -21,7 +21,7 @@ from click.testing import CliRunner
 
 import caplan
 from caplan.cli import main
-from caplan.cli.common import finite
+from caplan.cli.show import finite
 
 MAPS = Path(__file__).resolve().parents[2] / "maps"
 E1 = MAPS / "E1.png"

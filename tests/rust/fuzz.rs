@@ -58,7 +58,8 @@ fn checked_cost(
             return Err(format!("{pair:?} is not a move onto a free cell"));
         }
         if dx + dy == 2 {
-            if !corner_cutting && !(open((x1, y0)) && open((x0, y1))) {
+            let passes_free_cells = open((x1, y0)) && open((x0, y1));
+            if !(corner_cutting || passes_free_cells) {
                 return Err(format!("{pair:?} cuts a corner"));
             }
             cost += diagonal;

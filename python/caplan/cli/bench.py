@@ -17,7 +17,8 @@ from rich.table import Table
 from caplan.bench import PEERS, TASKS, Repeats, Report, installed_peers, run_bench
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
 from caplan.bench.timing import format_ms
-from caplan.cli.common import command, print_json, say, stderr, stdout
+from caplan.cli.common import command
+from caplan.cli.show import print_json, say, stderr, stdout
 from caplan.io import DEFAULT_MAX_CELLS
 
 #: The largest room map (cells a side): the largest map the other commands load.

@@ -9,36 +9,19 @@ from __future__ import annotations
 
 import functools
 import inspect
-import json
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
 
 import click
-import numpy as np
-from rich.console import Console
 
 import caplan
 from caplan import output, render
 from caplan.errors import CaplanError
 from caplan.io import DEFAULT_MAX_CELLS, MapData, load_map
-
-
-class _Console(Console):
-    """rich's console, without markup (what is printed is shown as it is: a map called
-    ``route[final].png`` keeps its brackets), and leaving a closed pipe to the command
-    group (rich would exit 1 itself)."""
-
-    def __init__(self, **options: Any) -> None:
-        super().__init__(highlight=False, markup=False, **options)
-
-    def on_broken_pipe(self) -> None:
-        raise BrokenPipeError
-
-
-stdout = _Console()
-stderr = _Console(stderr=True)
+from caplan.routes import route_format
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -106,30 +89,6 @@ def option_group(
     return apply
 
 
-def finite(data: Any) -> Any:
-    """``data`` with every infinite or NaN float replaced by ``None`` (JSON has no
-    infinity), lists and dicts walked through; numpy scalars become Python numbers."""
-    if isinstance(data, dict):
-        return {key: finite(value) for key, value in data.items()}
-    if isinstance(data, (list, tuple)):
-        return [finite(value) for value in data]
-    if isinstance(data, np.generic):
-        data = data.item()
-    if isinstance(data, float) and not math.isfinite(data):
-        return None
-    return data
-
-
-def print_json(data: Any, indent: int | None = None) -> None:
-    """``data`` as strict JSON on stdout (non-finite numbers as ``null``)."""
-    click.echo(json.dumps(finite(data), indent=indent, allow_nan=False))
-
-
-def say(message: str) -> None:
-    """A diagnostic on stderr."""
-    stderr.print(message)
-
-
 def options(*decorators: Callable[[F], F]) -> Callable[[F], F]:
     """The decorators applied in the order written."""
 
@@ -160,10 +119,11 @@ def check_outputs(
     *,
     pictures: tuple[Path | None, ...] = (),
     animations: tuple[Path | None, ...] = (),
+    routes: tuple[Path | None, ...] = (),
 ) -> None:
     """Refuse, before any work, outputs that exist (without ``--overwrite``), one path
-    given for two outputs, pictures whose suffix names no format caplan writes and
-    animations not named ``.gif``."""
+    given for two outputs, pictures whose suffix names no format caplan writes,
+    animations not named ``.gif`` and route files of no format caplan writes."""
     try:
         output.check_new([path for path in paths if path is not None], overwrite=overwrite)
     except FileExistsError as error:
@@ -174,6 +134,9 @@ def check_outputs(
     for animation in animations:
         if animation is not None and animation.suffix.lower() != ".gif":
             raise BadInput(f"an animation is written as a GIF: {animation} must end in .gif")
+    for route in routes:
+        if route is not None:
+            route_format(route)
 
 
 #: The largest seed: numpy's generators take any non-negative int, the simulation's
@@ -204,10 +167,11 @@ map_options = option_group(
         type=click.Choice(["auto", "border", "none"]),
         default="auto",
         show_default=True,
-        help="Maps without a wall class (ROS, Moving AI, greyscale): 'auto' (or 'border') "
-        "makes the blocked regions that touch the map's border walls, so ECR shades only "
-        "internal obstacles; 'none' keeps every blocked cell an obstacle. Palette and "
-        "ASCII maps keep their own classes (docs/model.md §11).",
+        help="Maps without a wall class (ROS, Moving AI, greyscale): 'border' makes the "
+        "blocked regions that touch the map's border walls, so ECR shades only internal "
+        "obstacles; 'auto' also makes the largest internal regions walls while shading "
+        "would cover over 10% of the floor; 'none' keeps every blocked cell an obstacle. "
+        "Palette and ASCII maps keep their own classes (docs/model.md §11).",
     ),
     click.option(
         "--unknown",
@@ -287,9 +251,73 @@ def variant_option(help_text: str = "") -> Callable[[F], F]:
     )
 
 
-endpoint_options = options(
-    click.option("--start", help="Start cell X,Y (default: the map's start)."),
-    click.option("--goal", help="Goal cell X,Y (default: the map's goal)."),
+@dataclass(frozen=True)
+class Endpoints:
+    """The start and goal asked for, resolved on the map once it is loaded."""
+
+    start: str | None
+    goal: str | None
+    units: str = "cells"
+
+    def resolve(self, data: MapData) -> tuple[tuple[int, int], tuple[int, int]]:
+        """The cells asked for (metres in the map frame with ``--units m``: the cell
+        holding each point), else the map's own start and goal."""
+        return endpoints(data, self.start, self.goal, self.units)
+
+
+#: ``--start``, ``--goal`` and ``--units``; the command receives ``where``, the
+#: :class:`Endpoints`.
+endpoint_options = option_group(
+    click.option(
+        "--start", help="Start X,Y: a cell, or metres with --units m (default: the map's start)."
+    ),
+    click.option(
+        "--goal", help="Goal X,Y: a cell, or metres with --units m (default: the map's goal)."
+    ),
+    click.option(
+        "--units",
+        type=click.Choice(["cells", "m"]),
+        default="cells",
+        show_default=True,
+        help="--start and --goal as cells (X the column, Y the row from the top) or as "
+        "metres in the map frame (x right, y up, from the map's origin: a ROS map's).",
+    ),
+    into="where",
+    build=Endpoints,
+)
+
+#: ``--robot-radius``: the enlargement from the robot's size and the map's cell size.
+robot_radius_option = click.option(
+    "--robot-radius",
+    type=float,
+    default=None,
+    help="The robot's radius in metres: sets --inflate to the fewest steps that keep it "
+    "clear of every blocked cell, (n + 0.5) x cell size >= radius (needs a cell size).",
+)
+
+
+def sized_options(
+    options: caplan.PlanOptions, robot_radius: float | None, cell_size: float | None
+) -> caplan.PlanOptions:
+    """``options`` with the inflation of ``--robot-radius`` when given; giving
+    ``--inflate`` too is an error."""
+    if robot_radius is None:
+        return options
+    source = click.get_current_context().get_parameter_source("inflate")
+    if source is click.core.ParameterSource.COMMANDLINE:
+        raise BadInput("give --robot-radius or --inflate, not both")
+    if cell_size is None:
+        raise BadInput("--robot-radius needs the map's cell size (a ROS map, or --cell)")
+    return options.replace(inflate=caplan.api.inflation_for(robot_radius, cell_size))
+
+
+#: ``--scale``: pixels per cell of the pictures.
+scale_option = click.option(
+    "--scale",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Pixels per cell of the pictures (default: about 800 pixels across; a map drawn "
+    "smaller than a pixel a cell keeps its walls and routes).",
 )
 
 
@@ -316,12 +344,58 @@ def picture_outputs(output_help: str, animate_help: str) -> Callable[[F], F]:
     )
 
 
+def parse_metres(value: str | None, name: str) -> tuple[float, float] | None:
+    """``X,Y`` as a pair of finite floats, ``None`` for ``None``."""
+    if value is None:
+        return None
+    parts = value.replace(" ", "").split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        x, y = float(parts[0]), float(parts[1])
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ValueError
+    except ValueError:
+        raise BadInput(f"{name} must be X,Y in metres, finite numbers, not {value!r}") from None
+    return x, y
+
+
+def cell_of_metres(data: MapData, value: str | None, name: str) -> tuple[int, int] | None:
+    """The cell holding the point ``X,Y`` metres of the map frame; a point outside the
+    map is an error naming the map's extent."""
+    point = parse_metres(value, name)
+    if point is None:
+        return None
+    x, y = data.to_cell(*point)
+    height, width = data.grid.shape
+    if not (0 <= x < width and 0 <= y < height):
+        assert data.cell_size is not None
+        (left, bottom), (right, top) = data.to_metres([[0, height - 1], [width - 1, 0]])
+        half = data.cell_size / 2
+        raise BadInput(
+            f"{name} {value} m is outside the map, which spans x {left - half:g} to "
+            f"{right + half:g} m and y {bottom - half:g} to {top + half:g} m"
+        )
+    return x, y
+
+
 def endpoints(
-    data: MapData, start: str | None, goal: str | None
+    data: MapData, start: str | None, goal: str | None, units: str = "cells"
 ) -> tuple[tuple[int, int], tuple[int, int]]:
-    """The start and goal given, else the map's own."""
-    start_point = parse_point(start, "--start") or data.start
-    goal_point = parse_point(goal, "--goal") or data.goal
+    """The start and goal given (cells, or metres in the map frame with ``units="m"``:
+    the cell holding the point), else the map's own."""
+    if units == "m":
+        if data.cell_size is None:
+            raise BadInput(f"{data.source}: the map has no cell size; --units m needs one")
+        start_point, goal_point = (
+            cell_of_metres(data, value, name)
+            for value, name in ((start, "--start"), (goal, "--goal"))
+        )
+    else:
+        start_point = parse_point(start, "--start")
+        goal_point = parse_point(goal, "--goal")
+    start_point = start_point or data.start
+    goal_point = goal_point or data.goal
     if start_point is None:
         raise BadInput(f"{data.source}: the map has no start; pass --start X,Y")
     if goal_point is None:
@@ -330,10 +404,14 @@ def endpoints(
 
 
 def map_summary(data: MapData, cell_size: float | None = None) -> dict[str, Any]:
-    """The map's part of a JSON report."""
+    """The map's part of a JSON report: its file, size, cell size, the origin of its
+    frame (``[x, y, yaw]``, ROS's; ``[0, 0, 0]`` where the format has none) and where
+    its walls came from."""
     return {
         "source": str(data.source),
         "width": int(data.grid.shape[1]),
         "height": int(data.grid.shape[0]),
         "cell_size": data.cell_size if cell_size is None else cell_size,
+        "origin": list(data.origin),
+        "walls": data.walls,
     }

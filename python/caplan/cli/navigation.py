@@ -19,19 +19,20 @@ from caplan import render
 from caplan.api import phase_lattice
 from caplan.cli.common import (
     BadInput,
+    Endpoints,
     check_outputs,
     command,
-    endpoints,
     map_options,
     map_summary,
     one_line,
     option_group,
     picture_outputs,
-    print_json,
+    robot_radius_option,
     route_inputs,
-    say,
-    stdout,
+    scale_option,
+    sized_options,
 )
+from caplan.cli.show import print_json, quantity, say, stdout, warn
 from caplan.io import MapData
 from caplan.simulate import (
     CONTACT_MODES,
@@ -91,6 +92,32 @@ def _vehicle(
         turn_speed=min(default.turn_speed, robot.max_wheel_speed / 2),
     )
     return Vehicle(robot, controller)
+
+
+def robot_plan_options(
+    options: caplan.PlanOptions, robot_radius: float | None, robot: Any, cell_size: float
+) -> tuple[caplan.PlanOptions, list[str]]:
+    """The plan options of a robot: the enlargement of ``--robot-radius``, else of
+    ``--inflate`` when given, else of the robot's own body (half its diameter); and a
+    warning when the body is wider than the clearance planned with."""
+    inflate_given = (
+        click.get_current_context().get_parameter_source("inflate")
+        is click.core.ParameterSource.COMMANDLINE
+    )
+    if robot_radius is None and not inflate_given:
+        robot_radius = robot.diameter / 2
+    options = sized_options(options, robot_radius, cell_size)
+    clearance = (options.inflate + 0.5) * cell_size
+    body = robot.diameter / 2
+    if clearance < body * (1 - 1e-12):
+        wanted = caplan.api.inflation_for(body, cell_size)
+        return options, [
+            f"the robot's body (diameter {quantity(robot.diameter, 'm')}) is wider than the "
+            f"clearance planned with ({quantity(clearance, 'm')} from a blocked cell's edge "
+            f"with --inflate {options.inflate} and {quantity(cell_size, 'm')} cells); "
+            f"--inflate {wanted} keeps it clear"
+        ]
+    return options, []
 
 
 def _cell_size(data: MapData, cell: float | None) -> float:
@@ -217,7 +244,7 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
             table.add_row(name.replace("_", " "), "—", "—", "—", "—")
             continue
         keys = ("mean", "std", "min", "max")
-        cells = [f"{values[key] * factor:.3g} {unit}".strip() for key in keys]
+        cells = [quantity(values[key] * factor, unit) for key in keys]
         table.add_row(name.replace("_", " "), *cells)
     table.caption = (
         f"{summary['reached']} of {summary['runs']} runs reached the goal; "
@@ -228,6 +255,7 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
 
 @command(name="simulate")
 @route_inputs
+@robot_radius_option
 @robot_options
 @cell_option
 @click.option(
@@ -264,12 +292,13 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
     "Write a picture of the planned route and the driven trajectories.",
     "Write an animated GIF of the first run.",
 )
+@scale_option
 @map_options
 def simulate(
     map_file: str,
-    start: str | None,
-    goal: str | None,
+    where: Endpoints,
     options: caplan.PlanOptions,
+    robot_radius: float | None,
     vehicle: Vehicle,
     cell: float | None,
     noise: str,
@@ -281,6 +310,7 @@ def simulate(
     output: Path | None,
     animate: Path | None,
     overwrite: bool,
+    scale: int | None,
     read_map: Callable[[str], MapData],
 ) -> None:
     """Drive a simulated robot (an e-puck by default) along the route planned on MAP.
@@ -289,14 +319,16 @@ def simulate(
     centre, measuring with its wheel encoders only; every --replan moves it is located
     on the grid and the route is planned again from its actual cell. Its disc collides
     with the map's real walls and obstacles. Reports travel time, rotations, distance,
-    deviation from the route, final error, odometry drift and contacts. Exit code 0
-    when every run reached the goal, 1 otherwise, 2 for bad input.
+    deviation from the route, final error, odometry drift and contacts. Without
+    --inflate or --robot-radius the enlargement keeps the robot's body clear. Exit code
+    0 when every run reached the goal, 1 otherwise, 2 for bad input.
     """
     check_outputs([output, animate], overwrite, pictures=(output,), animations=(animate,))
     data = read_map(map_file)
-    start_point, goal_point = endpoints(data, start, goal)
+    start_point, goal_point = where.resolve(data)
     size = _cell_size(data, cell)
     robot, controller = vehicle.robot, vehicle.controller
+    options, warnings = robot_plan_options(options, robot_radius, robot, size)
     model = Noise.preset(noise)
     simulations = run_simulation(
         data.grid,
@@ -318,16 +350,17 @@ def simulate(
             data.grid, "shaded", start=start_point, goal=goal_point, options=options
         )
         if output is not None:
-            picture = render.render_trajectory(lattice, simulations)
+            picture = render.render_trajectory(lattice, simulations, scale=scale)
             render.save_picture(picture, output, overwrite=overwrite)
         if animate is not None:
-            frames = render.render_animation(lattice, first)
+            frames = render.render_animation(lattice, first, scale=scale)
             render.save_gif(frames, animate, duration_ms=100, overwrite=overwrite)
     summary = spread(simulations)
     if as_json:
         report = {
             "map": map_summary(data, size),
             "variant": options.variant,
+            "options": options.to_dict(),
             "start": list(start_point),
             "goal": list(goal_point),
             "robot": robot.to_dict(),
@@ -336,6 +369,7 @@ def simulate(
             "contact": contact,
             "runs": [run.to_dict() for run in simulations],
             "spread": summary,
+            "warnings": warnings,
         }
         print_json(report)
     else:
@@ -346,6 +380,8 @@ def simulate(
         else:
             stdout.print(_runs_table(simulations, title))
             stdout.print(_spread_table(summary, f"spread over {runs} runs"))
+    for note in warnings:
+        warn(note)
     for path, what in ((output, "trajectory"), (animate, "animation")):
         if path is not None:
             say(f"wrote {what} {path}")
@@ -354,6 +390,7 @@ def simulate(
 
 @command(name="export-webots")
 @route_inputs
+@robot_radius_option
 @robot_options
 @cell_option
 @click.option(
@@ -367,9 +404,9 @@ def simulate(
 @map_options
 def export_webots(
     map_file: str,
-    start: str | None,
-    goal: str | None,
+    where: Endpoints,
     options: caplan.PlanOptions,
+    robot_radius: float | None,
     vehicle: Vehicle,
     cell: float | None,
     output: Path,
@@ -385,8 +422,9 @@ def export_webots(
     controller module, not in Webots itself.
     """
     data = read_map(map_file)
-    start_point, goal_point = endpoints(data, start, goal)
+    start_point, goal_point = where.resolve(data)
     size = _cell_size(data, cell)
+    options, warnings = robot_plan_options(options, robot_radius, vehicle.robot, size)
     try:
         paths = write_webots(
             data.grid,
@@ -405,3 +443,5 @@ def export_webots(
         raise BadInput(one_line(error)) from None
     for path in (paths.world, paths.controller, paths.config, paths.readme):
         say(f"wrote {path}")
+    for note in warnings:
+        warn(note)

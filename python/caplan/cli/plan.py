@@ -7,23 +7,28 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import click
+import numpy as np
 from rich.table import Table
 
 import caplan
 from caplan import render
 from caplan.cli.common import (
+    Endpoints,
     check_outputs,
     command,
-    endpoints,
     map_options,
     map_summary,
     picture_outputs,
-    print_json,
+    robot_radius_option,
     route_inputs,
-    say,
-    stdout,
+    scale_option,
+    sized_options,
 )
+from caplan.cli.show import print_json, quantity, say, shading_warning, stdout, warn
+from caplan.codes import FREE, GOAL, SHADED, START
 from caplan.io import MapData
+from caplan.routes import route_metres, write_route
 
 
 @command()
@@ -50,18 +55,20 @@ def metrics_table(result: caplan.PlanResult, data: MapData) -> Table:
     table.add_column("value", justify="right")
     metrics = result.metrics
     if metrics is not None:
-        unit = " m" if data.cell_size else " cells"
-        table.add_row("distance", f"{metrics.distance:g}")
-        table.add_row("cost", f"{metrics.cost:g}")
-        table.add_row("length", f"{metrics.length:.3f}{unit}")
-        table.add_row(
-            "moves", f"{metrics.moves} ({metrics.lateral} lateral, {metrics.diagonal} diagonal)"
-        )
-        table.add_row("rotations", str(metrics.rotations))
-        table.add_row("turning", f"{metrics.turning_deg:g}°")
+        unit = "m" if data.cell_size else "cells"
+        table.add_row("distance", quantity(metrics.distance))
+        table.add_row("cost", quantity(metrics.cost))
+        table.add_row("length", quantity(metrics.length, unit))
+        moves = f"{quantity(metrics.lateral)} lateral, {quantity(metrics.diagonal)} diagonal"
+        table.add_row("moves", f"{quantity(metrics.moves)} ({moves})")
+        table.add_row("rotations", quantity(metrics.rotations))
+        table.add_row("turning", f"{quantity(metrics.turning_deg)}°")
     else:
         table.add_row("route", "none: the start has no goal distance")
-    table.add_row("cells enlarged / shaded", f"{result.enlarged_cells} / {result.shaded_cells}")
+    table.add_row(
+        "cells enlarged / shaded",
+        f"{quantity(result.enlarged_cells)} / {quantity(result.shaded_cells)}",
+    )
     if result.shading_dropped:
         table.add_row("shading", "dropped: it enclosed the start or goal")
     return table
@@ -74,31 +81,63 @@ def phases_table(result: caplan.PlanResult) -> Table:
     table.add_column("CA steps", justify="right")
     table.add_column("time", justify="right")
     for phase in ("enlarge", "shade", "diffuse", "route"):
-        table.add_row(phase, str(result.steps[phase]), f"{result.timings[phase] * 1e3:.3f} ms")
+        milliseconds = quantity(result.timings[phase] * 1e3, "ms")
+        table.add_row(phase, quantity(result.steps[phase]), milliseconds)
     return table
 
 
-def plan_report(result: caplan.PlanResult, data: MapData) -> dict[str, Any]:
-    """The JSON report of ``caplan plan --json``."""
-    return {"map": map_summary(data), **result.to_dict()}
+def plan_warnings(result: caplan.PlanResult) -> list[str]:
+    """What to warn about a plan: shading over much of the floor."""
+    lattice = result.lattice
+    shaded = int(np.count_nonzero(lattice == SHADED))
+    free = int(np.count_nonzero(np.isin(lattice, (FREE, START, GOAL, SHADED))))
+    note = shading_warning(shaded, free)
+    return [] if note is None else [note]
+
+
+def plan_report(
+    result: caplan.PlanResult,
+    data: MapData,
+    options: caplan.PlanOptions,
+    warnings: list[str],
+) -> dict[str, Any]:
+    """The JSON report of ``caplan plan --json``: the map and its frame, the options,
+    the plan (with ``route_m``, the route's cell centres in metres in the map frame,
+    when the map has a cell size) and the warnings."""
+    report = {"map": map_summary(data), "options": options.to_dict(), **result.to_dict()}
+    if data.cell_size is not None:
+        report["route_m"] = None if result.route is None else route_metres(result.route, data)
+    report["warnings"] = warnings
+    return report
 
 
 @command()
 @route_inputs
+@robot_radius_option
+@click.option(
+    "--route",
+    "route_path",
+    type=click.Path(path_type=Path),
+    help="Write the route: .csv (x_m, y_m, yaw, cx, cy), .json (the same poses) or .yaml "
+    "(a nav_msgs/Path in frame_id map); cells only when the map has no cell size.",
+)
 @picture_outputs(
     "Write an overlay picture (PNG, JPEG, …: the format its suffix names).",
     "Write an animated GIF of the phases: enlargement, ECR steps, diffusion, route.",
 )
+@scale_option
 @map_options
 def plan(
     map_file: str,
-    start: str | None,
-    goal: str | None,
+    where: Endpoints,
     options: caplan.PlanOptions,
+    robot_radius: float | None,
+    route_path: Path | None,
     as_json: bool,
     output: Path | None,
     animate: Path | None,
     overwrite: bool,
+    scale: int | None,
     read_map: Callable[[str], MapData],
 ) -> None:
     """Plan a route on MAP and print its metrics.
@@ -106,9 +145,16 @@ def plan(
     MAP is a palette or greyscale image, a ROS map_server .yaml, a Moving AI .map or an
     ASCII text map. Exit code 0 with a route, 1 without one, 2 for bad input.
     """
-    check_outputs([output, animate], overwrite, pictures=(output,), animations=(animate,))
+    check_outputs(
+        [output, animate, route_path],
+        overwrite,
+        pictures=(output,),
+        animations=(animate,),
+        routes=(route_path,),
+    )
     data = read_map(map_file)
-    start_point, goal_point = endpoints(data, start, goal)
+    start_point, goal_point = where.resolve(data)
+    options = sized_options(options, robot_radius, data.cell_size)
     if animate is not None:
         max_frames = int(max(8, min(300, 2e8 // data.grid.size)))
         traced = caplan.trace(
@@ -120,21 +166,27 @@ def plan(
             max_frames=max_frames,
         )
         result = traced.result
-        images = render.render_frames(traced.frames, list(traced.labels))
+        images = render.render_frames(traced.frames, list(traced.labels), scale=scale)
         render.save_gif(images, animate, overwrite=overwrite)
     else:
         result = caplan.plan(
             data.grid, start_point, goal_point, options=options, cell_size=data.cell_size
         )
     if output is not None:
-        picture = render.render_overlay(result.lattice, {result.variant: result.route})
+        picture = render.render_overlay(result.lattice, {result.variant: result.route}, scale=scale)
         render.save_picture(picture, output, overwrite=overwrite)
+    if route_path is not None and result.route is not None:
+        write_route(route_path, result.route, data, overwrite=overwrite)
+    warnings = plan_warnings(result)
     if as_json:
-        print_json(plan_report(result, data))
+        print_json(plan_report(result, data, options, warnings))
     else:
         stdout.print(metrics_table(result, data))
         stdout.print(phases_table(result))
-    for path, what in ((output, "overlay"), (animate, "animation")):
-        if path is not None:
+    for note in warnings:
+        warn(note)
+    written = ((output, "overlay"), (animate, "animation"), (route_path, "route"))
+    for path, what in written:
+        if path is not None and (what != "route" or result.route is not None):
             say(f"wrote {what} {path}")
     sys.exit(0 if result.found else 1)

@@ -18,9 +18,9 @@ from caplan.cli.common import (
     map_options,
     parse_point,
     planner_options,
-    say,
     variant_option,
 )
+from caplan.cli.show import say
 from caplan.io import MapData
 
 

@@ -8,8 +8,9 @@ import click
 from rich.table import Table
 
 import caplan
-from caplan.cli.common import check_outputs, command, say, seed_option, stderr, stdout
+from caplan.cli.common import check_outputs, command, seed_option
 from caplan.cli.compare import comparison_tables
+from caplan.cli.show import say, stderr, stdout
 
 
 @command(name="reproduce")

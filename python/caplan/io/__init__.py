@@ -20,6 +20,7 @@ from caplan.io.movingai import (
     MOVINGAI_CODES,
     PathOrFile,
     Scenario,
+    check_scenarios,
     read_movingai_map,
     read_movingai_scen,
 )
@@ -39,6 +40,7 @@ __all__ = [
     "MapData",
     "PathOrFile",
     "Scenario",
+    "check_scenarios",
     "load_map",
     "read_movingai_map",
     "read_movingai_scen",

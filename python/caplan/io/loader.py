@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import replace
 
 from caplan import _core
+from caplan.api import AUTO_SHADED_SHARE
 from caplan.errors import InvalidMapError, ParameterError
 from caplan.io.ascii import read_ascii
 from caplan.io.images import IMAGE_SUFFIXES, read_image
@@ -53,12 +54,16 @@ def load_map(
         obstacle, ``W`` wall, ``S`` start, ``G`` goal).
     walls
         Palette images and ASCII maps have a wall class and keep it whatever this
-        says. For the formats without one (ROS, Moving AI, greyscale images),
-        ``"auto"`` (the default) and ``"border"`` turn the blocked regions touching
-        the map's border into walls and leave the rest obstacles, so ECR shades only
-        internal obstacles; ``"none"`` keeps every blocked cell an obstacle.
-        :attr:`MapData.walls` records what was applied: ``"map"``, ``"border"`` or
-        ``"none"``.
+        says. For the formats without one (ROS, Moving AI, greyscale images):
+        ``"border"`` turns the blocked regions (8-connected) touching the map's border
+        into walls and leaves the rest obstacles, so ECR shades only internal
+        obstacles; ``"auto"`` (the default) does the same and then, while PATHP+D+S
+        with one enlargement step would still shade more than
+        :data:`caplan.api.AUTO_SHADED_SHARE` of the free cells, makes the largest internal regions
+        walls too (those of more than ``T`` cells, for the largest ``T`` that keeps
+        the shading within the share: a building's inner walls, not its furniture);
+        ``"none"`` keeps every blocked cell an obstacle. :attr:`MapData.walls` says
+        what was applied (docs/model.md §11).
     unknown
         ROS and greyscale maps: ``"blocked"`` or ``"free"`` for unknown cells.
     tolerance
@@ -113,6 +118,10 @@ def load_map(
             f"{' '.join(sorted(READERS))}"
         )
     data = reader(source, options)
-    if walls != "none" and data.walls != "map":
+    if walls == "border" and data.walls != "map":
         data = replace(data, grid=_core.border_walls(data.grid), walls="border")
+    elif walls == "auto" and data.walls != "map":
+        grid, largest, _ = _core.auto_walls(data.grid, inflate=1, share=AUTO_SHADED_SHARE)
+        rule = "border" if largest is None else f"border and internal regions over {largest} cells"
+        data = replace(data, grid=grid, walls=rule)
     return data

@@ -36,7 +36,8 @@ class MapData:
         ``(0.0, 0.0, 0.0)`` for formats that have none.
     walls : str
         Where the walls came from: ``"map"`` (the format's own wall class: palette,
-        ASCII), ``"border"`` (the blocked regions touching the border, see
+        ASCII), ``"border"`` (the blocked regions touching the border), ``"border and
+        internal regions over N cells"`` (``walls="auto"``, see
         :func:`caplan.load_map`) or ``"none"`` (every blocked cell an obstacle).
 
     Notes

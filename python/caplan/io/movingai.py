@@ -233,6 +233,42 @@ def read_movingai_scen(path: PathOrFile) -> list[Scenario]:
     return scenarios
 
 
+def check_scenarios(
+    scenarios: list[Scenario],
+    map_name: str,
+    width: int,
+    height: int,
+    *,
+    source: str = "the scenarios",
+) -> None:
+    """Refuse scenarios written for another map: each names its map file and gives its
+    size, which must be ``map_name`` (compared without folders, ignoring case) and
+    ``width`` x ``height``.
+
+    Raises
+    ------
+    caplan.InvalidMapError
+        For the first scenario that does not match, naming both maps.
+
+    Examples
+    --------
+    >>> s = Scenario(0, "maps/arena.map", 49, 49, (1, 1), (2, 2), 1.0)
+    >>> check_scenarios([s], "arena.map", 49, 49)
+    >>> check_scenarios([s], "den312d.map", 65, 81, source="arena.scen")
+    Traceback (most recent call last):
+    ...
+    caplan.InvalidMapError: arena.scen is for arena.map (49 x 49), not den312d.map (65 x 81)
+    """
+    wanted = os.path.basename(map_name.replace("\\", "/")).lower()
+    for scenario in scenarios:
+        named = os.path.basename(scenario.map_name.replace("\\", "/"))
+        if named.lower() != wanted or (scenario.width, scenario.height) != (width, height):
+            raise InvalidMapError(
+                f"{source} is for {named} ({scenario.width} x {scenario.height}), "
+                f"not {os.path.basename(map_name)} ({width} x {height})"
+            )
+
+
 def read_movingai(source: str, options: ReadOptions) -> MapData:
     """Read a ``.map`` file as a map (see :func:`caplan.load_map`)."""
     grid = read_movingai_map(source, max_cells=options.max_cells)

@@ -1,0 +1,99 @@
+"""What the commands print: the consoles (data on stdout, diagnostics on stderr),
+strict JSON, numbers as people read them, and warnings."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import click
+import numpy as np
+from rich.console import Console
+
+
+class _Console(Console):
+    """rich's console, without markup (what is printed is shown as it is: a map called
+    ``route[final].png`` keeps its brackets), and leaving a closed pipe to the command
+    group (rich would exit 1 itself)."""
+
+    def __init__(self, **options: Any) -> None:
+        super().__init__(highlight=False, markup=False, **options)
+
+    def on_broken_pipe(self) -> None:
+        raise BrokenPipeError
+
+
+stdout = _Console()
+stderr = _Console(stderr=True)
+
+
+def finite(data: Any) -> Any:
+    """``data`` with every infinite or NaN float replaced by ``None`` (JSON has no
+    infinity), lists and dicts walked through; numpy scalars become Python numbers."""
+    if isinstance(data, dict):
+        return {key: finite(value) for key, value in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [finite(value) for value in data]
+    if isinstance(data, np.generic):
+        data = data.item()
+    if isinstance(data, float) and not math.isfinite(data):
+        return None
+    return data
+
+
+def print_json(data: Any, indent: int | None = None) -> None:
+    """``data`` as strict JSON on stdout (non-finite numbers as ``null``)."""
+    click.echo(json.dumps(finite(data), indent=indent, allow_nan=False))
+
+
+def say(message: str) -> None:
+    """A diagnostic on stderr, on one line."""
+    stderr.print(message, soft_wrap=True)
+
+
+#: Shading over this share of the free cells draws a warning.
+SHADED_WARNING = 0.10
+
+
+def shading_warning(shaded: int, free: int) -> str | None:
+    """A warning when shading covers more than :data:`SHADED_WARNING` of the cells it
+    could take (``free``, those free after the enlargement)."""
+    if free <= 0 or shaded / free <= SHADED_WARNING:
+        return None
+    return (
+        f"shading covers {shaded / free:.0%} of the free cells; if the map's walls are read "
+        "as obstacles, --walls auto tells them apart (docs/model.md §11)"
+    )
+
+
+def warn(message: str) -> None:
+    """A one-line warning on stderr."""
+    stderr.print(f"caplan: warning: {message}", soft_wrap=True)
+
+
+def quantity(value: float, unit: str = "", digits: int = 3) -> str:
+    """A number as people read it: thousands separated, fixed-point with at most
+    ``digits`` decimals (fewer for large values, none for whole ones), and its unit.
+
+    Examples
+    --------
+    >>> quantity(3364730.0), quantity(3.86, "m"), quantity(486.5), quantity(0.0012345, "m")
+    ('3,364,730', '3.86 m', '486.5', '0.00123 m')
+    """
+    if not math.isfinite(value):
+        text = "∞" if value > 0 else "-∞" if value < 0 else "—"
+    elif float(value).is_integer() and abs(value) < 1e15:
+        text = f"{int(value):,}"
+    elif abs(value) < 1e-4:
+        text = f"{value:.{digits}g}"
+    else:
+        magnitude = abs(value)
+        decimals = (
+            digits
+            if magnitude >= 1 or magnitude == 0
+            else digits - 1 - math.floor(math.log10(magnitude))
+        )
+        decimals = max(0, min(decimals, 12) - (0 if magnitude < 1000 else 2))
+        text = f"{value:,.{decimals}f}".rstrip("0").rstrip(".")
+    return f"{text} {unit}".rstrip()
