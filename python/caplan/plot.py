@@ -59,9 +59,12 @@ def _draw_totals(axis: Any, comparison: Comparison, name: str) -> None:
     width = 0.38
     for offset, key, grey in ((-width / 2, "distance", "0.35"), (width / 2, "rotations", "0.75")):
         bars = axis.bar(
-            [p + offset for p in positions], [totals[v][key] for v in variants], width,
-            label=key, color=grey,
-        )  # fmt: skip
+            [p + offset for p in positions],
+            [totals[v][key] for v in variants],
+            width,
+            label=key,
+            color=grey,
+        )
         axis.bar_label(bars, fmt="%g", fontsize=7)
     axis.set_xticks(positions, variants)
     runs = totals[variants[0]]["runs"] if variants else 0
@@ -120,5 +123,38 @@ def save_totals_chart(
     )
     for axis, (name, comparison) in zip(axes[0], comparisons, strict=True):
         _draw_totals(axis, comparison, name)
+    figure.tight_layout()
+    _write(figure, path, overwrite)
+
+
+def save_density_chart(
+    sweep: list[dict[str, Any]], path: str | Path, *, overwrite: bool = False
+) -> None:
+    """Write the shading's effect against the cluster density: per density, the share
+    of runs whose rotations shading lowered and its extra reduction of rotations (of
+    PATHP+D's), mean and spread over the maps of that density (rows of
+    :func:`caplan.reproduce.experiments.density_sweep`)."""
+    pyplot = require_matplotlib()
+    figure, axis = pyplot.subplots(figsize=(7, 4))
+    densities = [row["density"] for row in sweep]
+    for key, label, marker in (
+        ("lowered_percent", "runs whose rotations shading lowered, %", "o-"),
+        ("extra_of_pathp_d_percent", "extra reduction of rotations (of PATHP+D's), %", "s--"),
+    ):
+        values = [row["spread"]["shading"][key] for row in sweep]
+        axis.errorbar(
+            densities,
+            [v["mean"] for v in values],
+            yerr=[v["std"] for v in values],
+            fmt=marker,
+            capsize=3,
+            label=label,
+        )
+    axis.set(
+        title="shading against the cluster density (rooms family)",
+        xlabel="cluster density (share of each cluster's blocks kept)",
+        ylabel="%",
+    )
+    axis.legend()
     figure.tight_layout()
     _write(figure, path, overwrite)

@@ -141,7 +141,7 @@ def _rk4_poses(start: np.ndarray, left: np.ndarray, right: np.ndarray, dt: float
 
 
 def test_a_noise_free_run_agrees_with_an_independent_integrator() -> None:
-    """Tolerance 1e-9 m and 1e-9 rad over the whole run (about 2400 control steps)."""
+    """Tolerance 1e-9 m and 1e-9 rad over the whole run (about 5200 control steps)."""
     for replan in (5, 0):
         run = simulate(
             E3.grid,
@@ -177,7 +177,7 @@ def test_noise_makes_the_odometry_drift_and_replanning_bounds_it() -> None:
     never = simulate(E3.grid, E3.start, E3.goal, controller=Controller(replan_every=0), **options)
     assert all(run.reached for run in replanning)
     assert max(run.summary.drift_max for run in replanning) < 0.05
-    # Without fixes the drift grows over the 9 m: the robot gets lost and hits walls.
+    # Without fixes the drift grows over the 19 m: the robot gets lost and hits walls.
     assert all(run.outcome == "missed" for run in never)
     assert min(run.summary.drift_final for run in never) > 0.1
     assert any(run.summary.contacts for run in never)
