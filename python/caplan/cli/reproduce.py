@@ -18,10 +18,10 @@ from caplan.reproduce.checks import paper_lines
 from caplan.reproduce.paper import LONG_ROUTES
 
 
-def _count(name: str, default: int, help_text: str) -> Callable[[F], F]:
-    """An option holding a count of at least 1."""
+def _integer(name: str, default: int, help_text: str, minimum: int = 1) -> Callable[[F], F]:
+    """An option holding an integer of at least ``minimum``."""
     return click.option(
-        name, type=click.IntRange(min=1), default=default, show_default=True, help=help_text
+        name, type=click.IntRange(min=minimum), default=default, show_default=True, help=help_text
     )
 
 
@@ -33,9 +33,9 @@ def _count(name: str, default: int, help_text: str) -> Callable[[F], F]:
     show_default=True,
     help="Folder for report.md, report.json and their pictures (other files there are left alone).",
 )
-@_count("--pairs", 50, "Random pairs per map (docs/model.md §8).")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the random pairs.")
-@_count("--maps", DEFAULT_MAPS, "Seeded maps of each family and of each density of the sweep.")
+@_integer("--pairs", 50, "Random pairs per map (docs/model.md §8).")
+@_integer("--seed", 0, "Seed of the random pairs.", minimum=0)
+@_integer("--maps", DEFAULT_MAPS, "Seeded maps of each family and of each density of the sweep.")
 @click.option(
     "--real",
     "real",

@@ -1,7 +1,7 @@
 """The obstacle clusters the environments are drawn with, as stamps of ``#``
 (obstacle) and ``.`` (free), 10 × 10 cells each.
 
-Each cluster is a group of separate small obstacles (1 to 4 cells a side, no two
+Each cluster is a group of separate small obstacles (1 to 6 cells a side, no two
 touching, not even at a corner), each within 1 or 2 cells of a neighbour: one
 enlargement step (docs/model.md §2) closes those gaps, so the group becomes one
 obstacle region with notches along its outline, and ECR (§3) shades the notches, as

@@ -167,10 +167,12 @@ def reproduce(
     FileExistsError
         A file of :func:`output_names` exists in ``out`` and ``overwrite`` is false.
     ParameterError
-        ``pairs`` or ``maps`` below 1.
+        ``pairs`` or ``maps`` below 1, or ``seed`` below 0.
     """
-    if pairs < 1 or maps < 1:
-        raise ParameterError(f"pairs and maps must be at least 1, not {pairs} and {maps}")
+    if pairs < 1 or maps < 1 or seed < 0:
+        raise ParameterError(
+            f"pairs and maps must be at least 1 and seed at least 0, not {pairs}, {maps} and {seed}"
+        )
     target = Path(out)
     with output.staged_folder(target, output_names(), overwrite=overwrite) as staging:
         reproduction = Reproduction(target, pairs, seed, maps)

@@ -11,7 +11,7 @@ rotations PATHP's tie rule leaves open (:mod:`caplan.reproduce.ties`).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -82,7 +82,7 @@ def pair_summary(comparison: Comparison) -> dict[str, Any]:
             "raised_percent": 100.0 * effect.get("raised", 0) / runs,
             # "an extra reduction of 10,4 %": of PATHP+D's rotations, or in points of
             # PATHP's; the paper does not say which.
-            "extra_of_pathp_d_percent": -percent(shaded, plain),
+            "extra_of_pathp_d_percent": 100.0 * (plain - shaded) / plain if plain else 0.0,
             "extra_points_of_pathp": 100.0 * (plain - shaded) / base if base else 0.0,
         },
         "lowered_by_length": lowered_by_length([comparison]),
@@ -311,7 +311,3 @@ def finite(value: Any) -> Any:
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
-
-
-#: What a caller may watch: called with a short description of each experiment.
-Progress = Callable[[str], None]

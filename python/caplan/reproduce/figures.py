@@ -20,6 +20,8 @@ from caplan.environments import FAMILIES, Environment, environment
 from caplan.errors import CaplanError
 
 VARIANTS = caplan.VARIANTS
+#: Cells a side of the detail pictures (as the paper's Fig. 12).
+DETAIL = 26
 #: The long routes drawn one variant a picture (the others only all together).
 ONE_A_PICTURE = ("E1", "E2", "E3")
 
@@ -40,9 +42,10 @@ def _save(image: Any, folder: Path, reproduction: Any, key: str) -> None:
     reproduction.figures[key] = FIGURE_NAMES[key]
 
 
-def detail_crop(env: Environment, comparison: Comparison, margin: int = 3) -> Any:
-    """Like the paper's Fig. 12: the three routes of the run where they differ most,
-    cropped to where they part and drawn large; ``None`` when no run differs."""
+def detail_crop(env: Environment, comparison: Comparison, window: int = DETAIL) -> Any:
+    """Like the paper's Fig. 12: a ``window`` × ``window`` part of the run whose three
+    routes differ most, where they differ most, drawn large (PATHP blue, PATHP+D red,
+    PATHP+D+S black, no legend); ``None`` when no run differs."""
     best = None
     for run in comparison.runs:
         routes = [run.results[v]["route"] for v in VARIANTS]
@@ -55,19 +58,21 @@ def detail_crop(env: Environment, comparison: Comparison, margin: int = 3) -> An
     if best is None or not best[1]:
         return None
     run, differing = best
-    cells = np.array(sorted(differing))
     height, width = env.grid.shape
-    x0, y0 = np.maximum(cells.min(axis=0) - margin, 0)
-    x1, y1 = np.minimum(cells.max(axis=0) + margin, [width - 1, height - 1])
+    size = min(window, width, height)
+    counts = np.zeros((height + 1, width + 1))
+    cells = np.array(sorted(differing))
+    np.add.at(counts, (cells[:, 1] + 1, cells[:, 0] + 1), 1)
+    summed = counts.cumsum(axis=0).cumsum(axis=1)  # differing cells above and left
+    inside = summed[size:, size:] - summed[:-size, size:] - summed[size:, :-size]
+    inside += summed[:-size, :-size]
+    y0, x0 = np.unravel_index(int(np.argmax(inside)), inside.shape)
+    # Drawn whole and cut out, so the routes stay whole lines through the window.
     lattice = caplan.plan(env.grid, run.start, run.goal, "PATHP+D+S").lattice
-    crop = lattice[y0 : y1 + 1, x0 : x1 + 1]
-    routes = {}
-    for variant in VARIANTS:
-        route = run.results[variant]["route"]
-        inside = (route >= [x0, y0]).all(axis=1) & (route <= [x1, y1]).all(axis=1)
-        routes[variant] = (route[inside] - np.array([x0, y0])).astype(np.int32)
-    scale = max(4, min(24, 600 // max(crop.shape)))
-    return render.render_overlay(crop, routes, scale=scale)
+    routes = {variant: run.results[variant]["route"] for variant in VARIANTS}
+    scale = max(4, 600 // size)
+    image = render.render_overlay(lattice, routes, scale=scale, labels=False)
+    return image.crop((x0 * scale, y0 * scale, (x0 + size) * scale, (y0 + size) * scale))
 
 
 def _family_map(family: str) -> Any:

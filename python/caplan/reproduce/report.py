@@ -45,13 +45,13 @@ def _spread_row(name: str, spread: dict[str, Any]) -> str:
     return table_row(
         name,
         mean_sd(spread["runs"], 0),
-        mean_sd(spread["pathp_d_vs_pathp"]["rotations"]),
-        mean_sd(spread["pathp_d_s_vs_pathp"]["distance"]),
-        mean_sd(spread["pathp_d_s_vs_pathp"]["rotations"]),
-        mean_sd(shading["lowered_percent"], 0),
-        mean_sd(shading["raised_percent"], 0),
+        mean_sd(spread["pathp_d_vs_pathp"]["rotations"]) + "%",
+        mean_sd(spread["pathp_d_s_vs_pathp"]["distance"]) + "%",
+        mean_sd(spread["pathp_d_s_vs_pathp"]["rotations"]) + "%",
+        mean_sd(shading["lowered_percent"], 0) + "%",
+        mean_sd(shading["raised_percent"], 0) + "%",
         mean_sd(shading["distance_changed"]),
-        mean_sd(shading["extra_of_pathp_d_percent"]),
+        mean_sd(shading["extra_of_pathp_d_percent"]) + "%",
         mean_sd(shading["extra_points_of_pathp"]),
     )
 
@@ -96,8 +96,8 @@ def _section_lines(reproduction: Any) -> list[str]:
     }
     lines += [
         "",
-        f"{counts['agrees']} lines agree, {counts['direction only']} agree in "
-        f"direction only, {counts['differs']} differ. Why, in §5 and §6.",
+        f"Verdicts over the {len(checked)} lines: agrees {counts['agrees']}, direction "
+        f"only {counts['direction only']}, differs {counts['differs']}. Why, in §5 and §6.",
         "",
     ]
     return lines
@@ -400,22 +400,54 @@ def _ties_lines(reproduction: Any) -> list[str]:
                 f"{number(row['pathp_fewest'])} – {number(row['pathp_most'])}",
                 number(row["pathp_d"]),
                 signed_percent(percent(row["pathp_d"], row["pathp"])),
-                f"{signed_percent(percent(row['pathp_d'], row['pathp_fewest']))} – "
-                f"{signed_percent(percent(row['pathp_d'], row['pathp_most']))}",
+                f"{signed_percent(percent(row['pathp_d'], row['pathp_most']))} to "
+                f"{signed_percent(percent(row['pathp_d'], row['pathp_fewest']))}",
             )
         )
-    lines += [
+    return [*lines, "", *_ties_findings(reproduction), ""]
+
+
+def _ties_findings(reproduction: Any) -> list[str]:
+    """What the tie-rule tables show, from their numbers."""
+    found, directions = [], set()
+    for name in ("E1", "E2"):
+        rows, theirs = reproduction.long_routes[name], paper.LONG_ROUTES[name]
+        first, second = rows["PATHP"], rows["PATHP+D"]
+        if not (first["found"] and second["found"]):
+            continue
+        needed = second["rotations"] / (theirs["PATHP+D"][1] / theirs["PATHP"][1])
+        low, high = first["tie_range"]
+        direction = "fewer" if needed < first["rotations"] else "more"
+        directions.add(direction)
+        found.append(
+            f"- {name}: the paper's drop would need a PATHP route with {needed:.0f} "
+            f"rotations, {direction} than the Euclidean rule's {first['rotations']} and "
+            f"{'inside' if low <= needed <= high else 'outside'} the {low} to {high} that "
+            "some tie rule gives."
+        )
+    if len(directions) == 1:
+        verdict = (
+            f"A tie rule that makes {directions.pop()} rotations than the Euclidean one "
+            "would bring caplan's drops to the paper's on both maps"
+        )
+    else:
+        verdict = (
+            "On one map the paper's drop needs a PATHP that turns less than caplan's, on "
+            "the other one that turns more, so no rule that merely turns more or less "
+            "than the Euclidean one explains both"
+        )
+    return [
+        "What this shows: PATHP's count is set by its tie rule, over a range much wider "
+        "than the gap to PATHP+D, while PATHP+D's is set by the map alone; the drop also "
+        "depends on the map (compare E1 with E1-open).",
         "",
-        "What this shows: PATHP's rotations are not fixed by the map but by its "
-        "tie rule, over a range far wider than the gap to PATHP+D, and the paper's "
-        "drop lies inside the range wherever the table says so: a PATHP that keeps "
-        "its heading somewhat more often than the Euclidean rule does would give it. "
-        "The drop also depends on the map (compare E1 with E1-open). Which rule the "
-        "paper's PATHP used stays open: the paper describes only the earlier models' "
-        'choice of "one neighbor of the last chosen cell that decrements 1".',
+        *found,
         "",
+        f"{verdict}. Which rule the paper's PATHP used stays open: the paper says only "
+        'that the earlier models choose "one neighbor of the last chosen cell that '
+        'decrements 1", and that its own model breaks ties by the Euclidean distance to '
+        "the goal.",
     ]
-    return lines
 
 
 def _rest_lines(reproduction: Any) -> list[str]:
