@@ -7,21 +7,24 @@ from collections.abc import Callable
 from pathlib import Path
 
 import click
-from rich.markup import escape
 from rich.table import Table
 
 import caplan
-from caplan.cli.common import F, check_outputs, command, say, stderr, stdout
+from caplan.cli.common import F, check_outputs, command, say, seed_option, stderr, stdout
 from caplan.cli.compare import comparison_tables
+from caplan.compare import MAX_PAIRS
 from caplan.reproduce import DEFAULT_MAPS, output_names, reproduce
 from caplan.reproduce.checks import paper_lines
 from caplan.reproduce.paper import LONG_ROUTES
 
+#: The most seeded maps of each family (``--maps``).
+MAX_MAPS = 100
 
-def _integer(name: str, default: int, help_text: str, minimum: int = 1) -> Callable[[F], F]:
-    """An option holding an integer of at least ``minimum``."""
+
+def _count(name: str, default: int, most: int, help_text: str) -> Callable[[F], F]:
+    """An option holding a count from 1 to ``most``."""
     return click.option(
-        name, type=click.IntRange(min=minimum), default=default, show_default=True, help=help_text
+        name, type=click.IntRange(1, most), default=default, show_default=True, help=help_text
     )
 
 
@@ -33,9 +36,9 @@ def _integer(name: str, default: int, help_text: str, minimum: int = 1) -> Calla
     show_default=True,
     help="Folder for report.md, report.json and their pictures (other files there are left alone).",
 )
-@_integer("--pairs", 50, "Random pairs per map (docs/model.md §8).")
-@_integer("--seed", 0, "Seed of the random pairs.", minimum=0)
-@_integer("--maps", DEFAULT_MAPS, "Seeded maps of each family and of each density of the sweep.")
+@_count("--pairs", 50, MAX_PAIRS, "Random pairs per map (docs/model.md §8).")
+@seed_option("Seed of the random pairs.")
+@_count("--maps", DEFAULT_MAPS, MAX_MAPS, "Seeded maps of each family and density of the sweep.")
 @click.option(
     "--real",
     "real",
@@ -80,8 +83,7 @@ def reproduce_command(
     for column in ("#", "the paper", "paper", "caplan", "verdict"):
         lines.add_column(column)
     for index, line in enumerate(paper_lines(result), 1):
-        cells = (line["claim"], line["paper"], line["caplan"], line["verdict"])
-        lines.add_row(str(index), *map(escape, cells))
+        lines.add_row(str(index), line["claim"], line["paper"], line["caplan"], line["verdict"])
     stdout.print(lines)
     for note in result.notes:
         say(note)
