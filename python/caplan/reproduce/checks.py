@@ -10,7 +10,7 @@ from typing import Any
 from caplan.reproduce import paper
 from caplan.reproduce.paper import percent
 
-#: The issue's targets for the bundled maps with random pairs (see the report, §2).
+#: The targets the bundled E1 and E2 are drawn to meet (the report's §2; maps/README.md).
 TARGETS = {
     "lowered_percent": 55.0,
     "raised_percent": 3.0,
@@ -220,7 +220,7 @@ def _navigation_lines(reproduction: Any) -> list[dict[str, Any]]:
 
 
 def targets(reproduction: Any) -> list[dict[str, Any]]:
-    """The issue's targets for the bundled E1 and E2, each with caplan's value and
+    """The targets the bundled E1 and E2 are drawn to meet, each with caplan's value and
     whether it is met."""
     out = []
     for name in ("E1", "E2"):
