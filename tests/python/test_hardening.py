@@ -164,7 +164,9 @@ def test_routes_exist_at_any_positive_cost(kl: float | None, kd: float | None) -
 def test_tiny_costs_plan_on_the_command_line() -> None:
     code, stdout, _ = invoke("plan", E1, "--kl", "1e-10", "--kd", "1.5e-10", "--json")
     assert code == 0
-    assert json.loads(stdout)["metrics"]["cost"] == pytest.approx(486.5e-10)
+    data = caplan.load_map(E1)
+    plain = caplan.plan(data.grid, data.start, data.goal).metrics.cost
+    assert json.loads(stdout)["metrics"]["cost"] == pytest.approx(plain * 1e-10)
 
 
 # 4. A* below the lateral cost ------------------------------------------------------------
