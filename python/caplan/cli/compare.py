@@ -152,7 +152,7 @@ def map_warnings(
         return []
     lattice = caplan.preprocess(data.grid, options=options.replace(variant=shading[0]))
     shaded = int(np.count_nonzero(lattice == SHADED))
-    note = shading_warning(shaded, shaded + int(np.count_nonzero(lattice == FREE)))
+    note = shading_warning(shaded, shaded + int(np.count_nonzero(lattice == FREE)), data.walls)
     return [] if note is None else [note]
 
 

@@ -86,12 +86,12 @@ def phases_table(result: caplan.PlanResult) -> Table:
     return table
 
 
-def plan_warnings(result: caplan.PlanResult) -> list[str]:
+def plan_warnings(result: caplan.PlanResult, walls: str) -> list[str]:
     """What to warn about a plan: shading over much of the floor."""
     lattice = result.lattice
     shaded = int(np.count_nonzero(lattice == SHADED))
     free = int(np.count_nonzero(np.isin(lattice, (FREE, START, GOAL, SHADED))))
-    note = shading_warning(shaded, free)
+    note = shading_warning(shaded, free, walls)
     return [] if note is None else [note]
 
 
@@ -177,7 +177,7 @@ def plan(
         render.save_picture(picture, output, overwrite=overwrite)
     if route_path is not None and result.route is not None:
         write_route(route_path, result.route, data, overwrite=overwrite)
-    warnings = plan_warnings(result)
+    warnings = plan_warnings(result, data.walls)
     if as_json:
         print_json(plan_report(result, data, options, warnings))
     else:

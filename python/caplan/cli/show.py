@@ -56,14 +56,21 @@ def say(message: str) -> None:
 SHADED_WARNING = 0.10
 
 
-def shading_warning(shaded: int, free: int) -> str | None:
+def shading_warning(shaded: int, free: int, walls: str) -> str | None:
     """A warning when shading covers more than :data:`SHADED_WARNING` of the cells it
-    could take (``free``, those free after the enlargement)."""
+    could take (``free``, those free after the enlargement), with what to try: the
+    ``--walls`` rules on a map without a wall class, drawing walls as walls on one with
+    (``walls`` is the map's :attr:`~caplan.MapData.walls`)."""
     if free <= 0 or shaded / free <= SHADED_WARNING:
         return None
+    share = f"shading covers {shaded / free:.0%} of the free cells"
+    if walls == "map":
+        return f"{share}; walls drawn as obstacles are shaded like obstacles (docs/model.md §11)"
+    if walls == "none":
+        return f"{share}; --walls auto tells the map's walls from its obstacles (docs/model.md §11)"
     return (
-        f"shading covers {shaded / free:.0%} of the free cells; if the map's walls are read "
-        "as obstacles, --walls auto tells them apart (docs/model.md §11)"
+        f"{share} (walls: {walls}); --walls auto with --inflate 1 keeps it within "
+        f"{SHADED_WARNING:.0%} (docs/model.md §11)"
     )
 
 
