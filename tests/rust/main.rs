@@ -9,3 +9,4 @@ mod reference;
 mod scales;
 mod spec_examples;
 mod support;
+mod walls;
