@@ -48,6 +48,7 @@ pub fn plan_many(
     let jobs: Vec<(usize, Variant)> = (0..pairs.len())
         .flat_map(|pair| variants.iter().map(move |&variant| (pair, variant)))
         .collect();
+    let token = crate::cancel::current();
     jobs.par_iter()
         .map(|&(pair, variant)| {
             let (start, goal) = pairs[pair];
@@ -55,7 +56,8 @@ pub fn plan_many(
                 variant,
                 ..*options
             };
-            let result = plan(grid, start, goal, &options)?;
+            let result =
+                crate::cancel::within(token.as_ref(), || plan(grid, start, goal, &options))?;
             Ok(PlanSummary {
                 pair,
                 variant,
@@ -88,10 +90,11 @@ mod tests {
         let pairs = [((0, 0), (11, 8)), ((5, 4), (0, 8))];
         let options = PlanOptions::default();
         let batch = plan_many(&grid, &pairs, &Variant::ALL, &options).unwrap();
-        assert_eq!(batch.len(), 6);
+        let count = Variant::ALL.len();
+        assert_eq!(batch.len(), 2 * count);
         for (index, summary) in batch.iter().enumerate() {
-            assert_eq!(summary.pair, index / 3);
-            assert_eq!(summary.variant, Variant::ALL[index % 3]);
+            assert_eq!(summary.pair, index / count);
+            assert_eq!(summary.variant, Variant::ALL[index % count]);
             let (start, goal) = pairs[summary.pair];
             let single = PlanOptions {
                 variant: summary.variant,

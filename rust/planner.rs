@@ -2,6 +2,7 @@
 //! (phase 3) and the route with its metrics (phase 4), with the shading dropped when it
 //! cuts the goal off (docs/model.md §3).
 
+use crate::astar::search;
 use crate::diffusion::bounded::{field_and_route, BOUNDED_FROM_CELLS};
 use crate::diffusion::{diffuse_goal_distance, DiffusionOptions, DistanceField};
 use crate::error::Error;
@@ -109,6 +110,7 @@ pub fn plan_observed(
         }
         observe(stage, lattice);
     });
+    crate::cancel::check()?;
     let stats = PhaseStats {
         enlarge_steps: done.enlarge.steps,
         enlarged_cells: done.enlarge.virtual_obstacles + done.enlarge.virtual_walls,
@@ -169,7 +171,7 @@ pub(crate) fn finish_plan(
     let mut route_seconds = 0.0;
     let (mut field, mut route) = match field {
         Some(field) => {
-            let route = timed_route(&lattice, &field, diffusion, &mut route_seconds);
+            let route = timed_route(&lattice, &field, (diffusion, start), &mut route_seconds);
             (field, route)
         }
         None => timed_field_and_route(
@@ -198,6 +200,8 @@ pub(crate) fn finish_plan(
             }
         }
     }
+    crate::cancel::check()?;
+    crate::cancel::check()?;
     stats.diffuse_steps = field.steps;
     timings.diffuse = clock.elapsed().as_secs_f64() - route_seconds;
 
@@ -220,21 +224,29 @@ pub(crate) fn finish_plan(
     })
 }
 
-/// [`extract_route`], adding the seconds it took to `route_seconds`.
+/// [`extract_route`] from `start`, adding the seconds it took to `route_seconds`.
+/// Where the walk finds no route though the start has a GD (costs so unlike that their
+/// sums lose the smaller one, K_D / K_L beyond about 1e15, leave plateaus of equal goal
+/// distances), the route of an A* search with the same costs stands in (docs/model.md
+/// §5).
 fn timed_route(
     lattice: &Lattice,
     field: &DistanceField,
-    diffusion: &DiffusionOptions,
+    (diffusion, start): (&DiffusionOptions, Point),
     route_seconds: &mut f64,
 ) -> Option<Route> {
     let clock = Instant::now();
-    let route = extract_route(lattice, field, diffusion);
+    let mut route = extract_route(lattice, field, diffusion);
+    if route.is_none() && field.get(start.0, start.1).is_finite() {
+        route = search(lattice, diffusion.costs, diffusion.corner_cutting)
+            .ok()
+            .and_then(|found| found.route);
+    }
     *route_seconds += clock.elapsed().as_secs_f64();
     route
 }
 
-/// [`field_and_route`] with the routes extracted by [`extract_route`], adding the
-/// seconds spent extracting them to `route_seconds`.
+/// [`field_and_route`] with the routes of [`timed_route`].
 fn timed_field_and_route(
     lattice: &Lattice,
     diffusion: &DiffusionOptions,
@@ -243,14 +255,14 @@ fn timed_field_and_route(
     route_seconds: &mut f64,
 ) -> Result<(DistanceField, Option<Route>), Error> {
     field_and_route(lattice, diffusion, start, bounded_from_cells, |field| {
-        timed_route(lattice, field, diffusion, route_seconds)
+        timed_route(lattice, field, (diffusion, start), route_seconds)
     })
 }
 
-/// The goal-distance field alone, on the lattice of PATHP+D after `options.inflate`
-/// enlargement steps (walls and obstacles distinct, no shading: without a start no
-/// shading can be dropped), with the costs of `options`: for many starts planned to
-/// one goal. Literal mode spreads over every reachable cell.
+/// The goal-distance field alone, on the lattice of `options.variant` after phases 1
+/// and 2 with the goal written in (no start: nothing is kept free for one, and no
+/// shading can be dropped), with the costs of `options`: for many starts planned to one
+/// goal. Literal mode spreads over every reachable cell.
 ///
 /// # Errors
 /// Those of [`Grid::lattice`] for the goal, and [`Error::Parameter`] for a bad cost.
@@ -261,8 +273,11 @@ pub fn goal_distance(
 ) -> Result<DistanceField, Error> {
     let mut lattice = grid.lattice(None, Some(goal))?;
     let diffusion = options.diffusion_options(None)?;
-    Variant::PathpD.preprocess(&mut lattice, options.inflate);
-    diffuse_goal_distance(&lattice, &diffusion)
+    options.variant.preprocess(&mut lattice, options.inflate);
+    crate::cancel::check()?;
+    let field = diffuse_goal_distance(&lattice, &diffusion)?;
+    crate::cancel::check()?;
+    Ok(field)
 }
 
 #[cfg(test)]

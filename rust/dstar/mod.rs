@@ -12,7 +12,9 @@ mod tests;
 use crate::costs::Costs;
 use crate::dynamic::lattice::DynamicLattice;
 use crate::dynamic::window::Pins;
-use crate::dynamic::{check_goal_stays_free, checked_changes, differences, free_cell, RouteResult};
+use crate::dynamic::{
+    check_goal_stays_free, checked_changes, differences, free_cell, shielded, RouteResult,
+};
 use crate::error::{Endpoint, Error};
 use crate::grid::Grid;
 use crate::lattice::{Lattice, Point};
@@ -55,6 +57,8 @@ impl DStarLite {
     /// goal.
     pub fn new(grid: &Grid<'_>, goal: Point, options: &PlanOptions) -> Result<DStarLite, Error> {
         let lattice = DynamicLattice::towards(grid, goal, options)?;
+        // The kernels stop early when the call is cancelled: nothing partial is kept.
+        crate::cancel::check()?;
         Ok(DStarLite {
             options: *options,
             costs: options.costs()?,
@@ -80,6 +84,11 @@ impl DStarLite {
     /// The lattice searched: phases 1 and 2 with the goal and the last start.
     pub fn lattice(&self) -> &Lattice {
         self.lattice.lattice()
+    }
+
+    /// Whether the first search ran (the next routes repair it).
+    pub fn searched(&self) -> bool {
+        self.search.is_some()
     }
 
     /// What the last route took.
@@ -134,7 +143,7 @@ impl DStarLite {
                 }
             }
         }
-        let repair = self.lattice.apply(changes, pins);
+        let repair = shielded(|| self.lattice.apply(changes, pins));
         self.pending
             .extend(repair.blocked.iter().chain(&repair.opened));
         Ok(())
@@ -156,7 +165,7 @@ impl DStarLite {
             start: Some(start),
             goal: Some(self.goal),
         };
-        let repair = self.lattice.apply(&[], pins);
+        let repair = shielded(|| self.lattice.apply(&[], pins));
         self.pending
             .extend(repair.blocked.iter().chain(&repair.opened));
         let repaired = clock.elapsed().as_secs_f64();
@@ -177,7 +186,9 @@ impl DStarLite {
             )),
         };
         self.pending.clear();
-        search.compute(traversable);
+        // A cancelled search stops between expansions, where its state stays valid: the
+        // next route goes on from there.
+        search.compute(traversable)?;
         let mut expanded = search.expanded;
         let mut cells = search.route(traversable);
         let mut shading_dropped = false;
@@ -191,7 +202,7 @@ impl DStarLite {
                 start,
                 self.goal,
             );
-            fallback.compute(&enlarged);
+            fallback.compute(&enlarged)?;
             expanded += fallback.expanded;
             cells = fallback.route(&enlarged);
             shading_dropped = cells.is_some();

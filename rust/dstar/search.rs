@@ -5,6 +5,7 @@
 
 use crate::bits::BitPlane;
 use crate::costs::Costs;
+use crate::error::Error;
 use crate::lattice::Point;
 use crate::moves::{moves, neighbours};
 use std::cmp::Ordering;
@@ -193,15 +194,22 @@ impl Search {
     }
 
     /// ComputeShortestPath: expands cells until the start's g is its goal distance.
-    pub(crate) fn compute(&mut self, traversable: &BitPlane) {
+    ///
+    /// # Errors
+    /// [`Error::Cancelled`] when the call is cancelled (looked at every 2^16
+    /// expansions); the search can go on from where it stopped.
+    pub(crate) fn compute(&mut self, traversable: &BitPlane) -> Result<(), Error> {
         self.expanded = 0;
         loop {
+            if self.expanded % (1 << 16) == 0 {
+                crate::cancel::check()?;
+            }
             let start_key = self.key(self.start);
             let Some((key, cell)) = self.top() else {
-                break;
+                return Ok(());
             };
             if !(key.before(start_key) || self.rhs[self.start] != self.g[self.start]) {
-                break;
+                return Ok(());
             }
             self.expanded += 1;
             let fresh = self.key(cell);

@@ -46,6 +46,13 @@ use std::time::Instant;
 use update::{Change, Method, PhaseUpdate, Update};
 use window::Pins;
 
+/// Runs `work` shielded from cancellation: a change of a kept lattice and field is
+/// made whole, so the kernels it runs must not stop halfway (they stop early, leaving
+/// their result partial, when the current call is cancelled).
+pub(crate) fn shielded<R>(work: impl FnOnce() -> R) -> R {
+    crate::cancel::Token::new().scope(work)
+}
+
 /// How the planner keeps its goal distance.
 enum Field {
     /// Exact with a wave clock: in ticks, repaired at every change.
@@ -119,6 +126,8 @@ impl Planner {
             last_update: Update::default(),
         };
         planner.field = planner.new_field()?;
+        // The kernels stop early when the call is cancelled: nothing partial is kept.
+        crate::cancel::check()?;
         let whole = PhaseUpdate {
             method: Method::Whole,
             cells: grid.width() * grid.height(),
@@ -161,6 +170,12 @@ impl Planner {
             Field::Ticks(_) => method,
             _ => Method::Deferred,
         }
+    }
+
+    /// Whether plans read a kept field (exact diffusion with a wave clock, or a field
+    /// diffused since the last change) rather than diffusing one.
+    pub fn keeps_field(&self) -> bool {
+        matches!(self.field, Field::Ticks(_) | Field::Cached(Some(_)))
     }
 
     /// The options planned with.
@@ -265,10 +280,13 @@ impl Planner {
             start: None,
             goal: Some(goal),
         };
-        let repair = self.lattice.apply(&[], pins);
-        self.goal = goal;
         let field_clock = Instant::now();
-        self.field = self.new_field()?;
+        let repair = shielded(|| {
+            let repair = self.lattice.apply(&[], pins);
+            self.goal = goal;
+            self.field = self.new_field()?;
+            Ok::<_, Error>(repair)
+        })?;
         let mut update = self.lattice_update(
             &repair,
             Change::Goal,
@@ -301,9 +319,13 @@ impl Planner {
             .collect::<std::collections::BTreeSet<_>>()
             .len();
         let pins = Pins::of(self.lattice.lattice());
-        let repair = self.lattice.apply(changes, pins);
-        let mut update = self.lattice_update(&repair, change, changed);
-        self.repair_field(&repair, &mut update)?;
+        let update = shielded(|| {
+            let repair = self.lattice.apply(changes, pins);
+            let mut update = self.lattice_update(&repair, change, changed);
+            self.repair_field(&repair, &mut update)?;
+            Ok::<_, Error>(update)
+        });
+        let mut update = update?;
         update.seconds = clock.elapsed().as_secs_f64();
         self.last_update = update;
         Ok(&self.last_update)

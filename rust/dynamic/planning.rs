@@ -10,7 +10,7 @@
 use super::reach::connected;
 use super::update::{PlanSource, PlanUpdate};
 use super::window::Pins;
-use super::{Field, Planner, RouteResult};
+use super::{shielded, Field, Planner, RouteResult};
 use crate::diffusion::diffuse_goal_distance;
 use crate::error::{Endpoint, Error};
 use crate::lattice::{Lattice, Point};
@@ -115,9 +115,11 @@ impl Planner {
             start,
             goal: Some(self.goal),
         };
-        let repair = self.lattice.apply(&[], pins);
-        let mut update = self.last_update;
-        self.repair_field(&repair, &mut update)
+        shielded(|| {
+            let repair = self.lattice.apply(&[], pins);
+            let mut update = self.last_update;
+            self.repair_field(&repair, &mut update)
+        })
     }
 
     /// The codes of `result`'s lattice, made on the lattice as kept now.

@@ -3,6 +3,7 @@
 //! `RouteResult` of a route alone. They work with the GIL released.
 
 use super::convert::{array_2d, point, point_within, points_array, Cells};
+use super::detach::{detach, LONG_FROM_CELLS};
 use super::options::PyPlanOptions;
 use super::plan::{plan_result_with_codes, route_items, PyMetrics, PyPlanResult};
 use crate::dstar::DStarLite;
@@ -117,6 +118,17 @@ impl Keeper {
             Keeper::DStarLite(search) => search.update(cells),
         }
     }
+
+    /// Whether a route may take long: a large map, and a field to diffuse or a first
+    /// search.
+    fn long(&self) -> bool {
+        let (width, height) = self.shape();
+        width * height >= LONG_FROM_CELLS
+            && match self {
+                Keeper::Planner(planner) => !planner.keeps_field(),
+                Keeper::DStarLite(search) => !search.searched(),
+            }
+    }
 }
 
 /// A map that changes, kept by a `Planner` or a `DStarLite`: the changes both take.
@@ -137,7 +149,8 @@ fn made<T: Send>(
     let map = cells.grid(cell_size)?;
     let goal = point(Endpoint::Goal, goal, &map)?;
     let options = options.inner;
-    Ok(py.detach(|| make(&map, goal, &options))?)
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    detach(py, long, || make(&map, goal, &options))
 }
 
 /// Cells `(x, y)` of an int64 `(N, 2)` array, each inside a map of `shape`.
@@ -199,7 +212,10 @@ impl PyDynamicMap {
     fn route(&mut self, py: Python<'_>, start: &Bound<'_, PyAny>) -> PyResult<PyRouteResult> {
         let start = point_within(Endpoint::Start, start, self.keeper.shape())?;
         let keeper = &mut self.keeper;
-        let found = py.detach(|| match keeper {
+        // Calls that diffuse a whole field or search from scratch run where Ctrl-C
+        // stops them; the others end within milliseconds.
+        let long = keeper.long();
+        let found = detach(py, long, || match keeper {
             Keeper::Planner(planner) => planner.route(start),
             Keeper::DStarLite(search) => search.route(start),
         })?;
@@ -300,7 +316,9 @@ impl PyPlanner {
         let py = slf.py();
         let planner = slf.as_super().planner()?;
         let start = point_within(Endpoint::Start, start, planner.shape())?;
-        let (result, codes) = py.detach(|| planner.plan_and_codes(start, true))?;
+        let long =
+            planner.shape().0 * planner.shape().1 >= LONG_FROM_CELLS && !planner.keeps_field();
+        let (result, codes) = detach(py, long, || planner.plan_and_codes(start, true))?;
         let codes = codes.unwrap_or_else(|| result.lattice.codes());
         plan_result_with_codes(py, (start, planner.goal()), result, codes)
     }
@@ -333,7 +351,9 @@ impl PyPlanner {
         let py = slf.py();
         let planner = slf.as_super().planner()?;
         let (width, height) = planner.shape();
-        let field = py.detach(|| planner.goal_distance())?;
+        let long =
+            planner.shape().0 * planner.shape().1 >= LONG_FROM_CELLS && !planner.keeps_field();
+        let field = detach(py, long, || planner.goal_distance())?;
         Ok(array_2d(py, width, height, field.into_values()))
     }
 

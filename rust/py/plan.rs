@@ -2,6 +2,7 @@
 //! `goal_distance`, `border_walls`, the variant table, and the result classes.
 
 use super::convert::{array_2d, endpoints, point, points_array, Cells};
+use super::detach::{detach, LONG_FROM_CELLS};
 use super::options::PyPlanOptions;
 use crate::error::Endpoint;
 use crate::metrics::Metrics;
@@ -281,7 +282,10 @@ fn py_plan(
     let map = cells.grid(cell_size)?;
     let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
-    let result = py.detach(|| planner::plan(&map, endpoints.0, endpoints.1, &options))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let result = detach(py, long, || {
+        planner::plan(&map, endpoints.0, endpoints.1, &options)
+    })?;
     plan_result(py, endpoints, result)
 }
 
@@ -303,8 +307,10 @@ fn py_trace<'py>(
     let map = cells.grid(cell_size)?;
     let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
-    let (result, frames) =
-        py.detach(|| trace::trace_plan(&map, endpoints, &options, max_frames))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let (result, frames) = detach(py, long, || {
+        trace::trace_plan(&map, endpoints, &options, max_frames)
+    })?;
     let labels = frames.iter().map(|frame| frame.label.clone()).collect();
     let count = frames.len();
     let (width, height) = cells.shape();
@@ -332,7 +338,10 @@ fn py_astar(
     let map = cells.grid(cell_size)?;
     let endpoints = endpoints(&map, start, goal)?;
     let options = options.inner;
-    let found = py.detach(|| astar::astar(&map, endpoints.0, endpoints.1, &options))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let found = detach(py, long, || {
+        astar::astar(&map, endpoints.0, endpoints.1, &options)
+    })?;
     let stats = PhaseStats {
         enlarge_steps: options.inflate,
         diffuse_steps: found.expanded,
@@ -384,7 +393,9 @@ fn py_plan_many<'py>(
         })
         .collect::<PyResult<Vec<_>>>()?;
     let options = options.inner;
-    let summaries = py.detach(|| batch::plan_many(&map, &pairs, &variants, &options))?;
+    let summaries = detach(py, true, || {
+        batch::plan_many(&map, &pairs, &variants, &options)
+    })?;
     summaries
         .into_iter()
         .map(|summary| {
@@ -424,7 +435,7 @@ fn py_preprocess<'py>(
 }
 
 /// The float64 `[y, x]` goal-distance field to `goal` (`inf` where unreachable) on the
-/// lattice of PATHP+D, with the costs of `options`.
+/// lattice of `options.variant` after phases 1 and 2, with the costs of `options`.
 #[pyfunction]
 #[pyo3(name = "goal_distance")]
 fn py_goal_distance<'py>(
@@ -437,7 +448,8 @@ fn py_goal_distance<'py>(
     let map = cells.grid(None)?;
     let goal = point(Endpoint::Goal, goal, &map)?;
     let options = options.inner;
-    let field = py.detach(|| planner::goal_distance(&map, goal, &options))?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let field = detach(py, long, || planner::goal_distance(&map, goal, &options))?;
     let (width, height) = cells.shape();
     Ok(array_2d(py, width, height, field.into_values()))
 }
@@ -455,6 +467,30 @@ fn py_border_walls<'py>(
     let walls = py.detach(|| mapping::border_walls(&map));
     let (width, height) = cells.shape();
     Ok(array_2d(py, width, height, walls))
+}
+
+/// The map with its walls told apart: the border rule, then the largest internal
+/// regions walls until PATHP+D+S with `inflate` steps shades at most `share` of the free
+/// cells. Returns the map, the size above which internal regions became walls (`None`
+/// when the border rule sufficed) and the share shaded.
+#[pyfunction]
+#[pyo3(name = "auto_walls", signature = (grid, *, inflate = 1, share = 0.1))]
+fn py_auto_walls<'py>(
+    py: Python<'py>,
+    grid: PyReadonlyArray2<'py, u8>,
+    inflate: usize,
+    share: f64,
+) -> PyResult<(Bound<'py, PyArray2<u8>>, Option<usize>, f64)> {
+    let cells = Cells::of(&grid);
+    let map = cells.grid(None)?;
+    let long = map.width() * map.height() >= LONG_FROM_CELLS;
+    let chosen = detach(py, long, || Ok(mapping::auto_walls(&map, inflate, share)))?;
+    let (width, height) = cells.shape();
+    Ok((
+        array_2d(py, width, height, chosen.cells),
+        chosen.largest_obstacle,
+        chosen.shaded,
+    ))
 }
 
 /// Each variant's definition, in the paper's order: `name`, `aliases`,
@@ -492,6 +528,7 @@ pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(py_preprocess, module)?)?;
     module.add_function(wrap_pyfunction!(py_goal_distance, module)?)?;
     module.add_function(wrap_pyfunction!(py_border_walls, module)?)?;
+    module.add_function(wrap_pyfunction!(py_auto_walls, module)?)?;
     module.add_function(wrap_pyfunction!(variant_table, module)?)?;
     module.add_function(wrap_pyfunction!(canonical_variant, module)?)?;
     module.add_class::<PyPlanResult>()?;

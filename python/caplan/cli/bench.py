@@ -7,13 +7,11 @@ allocated: a bad value is one line on stderr naming its limit, and exit code 2.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 import click
-from rich.markup import escape
 from rich.table import Table
 
 from caplan.bench import PEERS, TASKS, Repeats, Report, Row, installed_peers, run_bench
@@ -21,7 +19,8 @@ from caplan.bench.dynamic import EVENT_MOVES, EVENT_RADIUS, EVENTS, MAX_BLOCK
 from caplan.bench.maps import DEFAULT_SIZES, MIN_SIZE
 from caplan.bench.report import DEFAULT_TASKS
 from caplan.bench.timing import format_ms
-from caplan.cli.common import command, say, stderr, stdout
+from caplan.cli.common import command
+from caplan.cli.show import print_json, say, stderr, stdout
 from caplan.io import DEFAULT_MAX_CELLS
 
 #: The largest room map (cells a side): the largest map the other commands load.
@@ -127,8 +126,8 @@ def _print_dynamic(rows: Sequence[Row]) -> None:
         notes[row.tool] = f"{row.tool}: {row.note}"
     stdout.print(table)
     for line in [*streams.values(), *notes.values()]:
-        stdout.print(f"  [dim]{escape(line)}[/dim]")
-    stdout.print("  [dim]mem: a Planner's bytes over the goal-distance field's (8 a cell)[/dim]")
+        stdout.print(f"  {line}", style="dim")
+    stdout.print("  mem: a Planner's bytes over the goal-distance field's (8 a cell)", style="dim")
 
 
 def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) -> None:
@@ -154,7 +153,7 @@ def _print_tables(report: Report, data: dict[str, Any], tasks: Sequence[str]) ->
             table.add_row(row.map, row.tool, median, spread, peak, mark)
         stdout.print(table)
         for note in dict.fromkeys(notes):
-            stdout.print(f"  [dim]{escape(note)}[/dim]")
+            stdout.print(f"  {note}", style="dim")
     ratios = data["ratios"]
     if ratios:
         table = Table(title="caplan against the fastest peer (x faster)")
@@ -255,10 +254,10 @@ def bench(
         seed,
         tasks,
         memory=not no_memory,
-        progress=lambda what: stderr.print(f"[dim]{escape(what)}[/dim]"),
+        progress=lambda what: stderr.print(what, style="dim"),
     )
     data = report.as_dict()
     if as_json:
-        click.echo(json.dumps(data, indent=2))
+        print_json(data, indent=2)
         return
     _print_tables(report, data, tasks)
