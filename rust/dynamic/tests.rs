@@ -136,13 +136,16 @@ pub(crate) fn options() -> impl Strategy<Value = PlanOptions> {
     ];
     let inflate = prop_oneof![2 => Just(0usize), 2 => Just(1), 1 => Just(2)];
     (variant, inflate, any::<bool>(), costs, diffusion).prop_map(
-        |(variant, inflate, corner_cutting, costs, diffusion)| PlanOptions {
-            variant,
-            inflate,
-            lateral_cost: costs.map(|(lateral, _)| lateral),
-            diagonal_cost: costs.map(|(_, diagonal)| diagonal),
-            corner_cutting,
-            diffusion,
+        |(variant, inflate, corner_cutting, costs, diffusion)| {
+            let (lateral_cost, diagonal_cost) = costs.unzip();
+            PlanOptions {
+                lateral_cost,
+                diagonal_cost,
+                diffusion,
+                corner_cutting,
+                inflate,
+                variant,
+            }
         },
     )
 }

@@ -115,23 +115,15 @@ def event_stream(bench: BenchMap, seed: int, count: int = EVENTS) -> list[Event]
     return events
 
 
-def _planner_route(grid: np.ndarray, goal: Point, inflate: int) -> Callable[[Event], Any]:
+def _planner(grid: np.ndarray, goal: Point, inflate: int, call: str) -> Callable[[Event], Any]:
+    """A :class:`caplan.Planner` answering each event with its ``call`` (``route`` or
+    ``plan``)."""
     planner = caplan.Planner(grid, goal, inflate=inflate)
+    answer = getattr(planner, call)
 
     def event(step: Event) -> float | None:
         planner.set_cells(step.cells, step.value)
-        metrics = planner.route(step.start).metrics
-        return None if metrics is None else metrics.cost
-
-    return event
-
-
-def _planner_plan(grid: np.ndarray, goal: Point, inflate: int) -> Callable[[Event], Any]:
-    planner = caplan.Planner(grid, goal, inflate=inflate)
-
-    def event(step: Event) -> float | None:
-        planner.set_cells(step.cells, step.value)
-        metrics = planner.plan(step.start).metrics
+        metrics = answer(step.start).metrics
         return None if metrics is None else metrics.cost
 
     return event
@@ -172,10 +164,8 @@ PLANNERS: tuple[tuple[str, str, str], ...] = (
 
 def _make(kind: str, bench: BenchMap) -> Callable[[Event], float | None]:
     grid, goal, inflate = bench.grid, bench.target, bench.inflate
-    if kind == "route":
-        return _planner_route(grid, goal, inflate)
-    if kind == "plan":
-        return _planner_plan(grid, goal, inflate)
+    if kind in ("route", "plan"):
+        return _planner(grid, goal, inflate, kind)
     if kind == "dstar":
         return _d_star_lite(grid, goal, inflate, bench.start)
     return _from_scratch(grid, goal, inflate)
