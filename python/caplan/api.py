@@ -117,6 +117,10 @@ def plan_options(options: PlanOptions | None = None, /, **fields: Any) -> PlanOp
     return options.replace(**fields) if fields else options
 
 
+#: The most enlargement steps a plan takes (``inflate``).
+MAX_INFLATE = 2**32 - 1
+
+
 def inflation_for(robot_radius: float, cell_size: float) -> int:
     """The fewest enlargement steps that keep a round robot of ``robot_radius`` metres,
     centred in a free cell, clear of every blocked cell: the smallest ``n`` with
@@ -142,7 +146,13 @@ def inflation_for(robot_radius: float, cell_size: float) -> int:
             raise ParameterError(
                 f"the {name} must be a positive finite number of metres, not {value!r}"
             )
-    steps = max(0, math.ceil(robot_radius / cell_size - 0.5 - 1e-9))
+    cells = robot_radius / cell_size
+    if not cells - 0.5 <= MAX_INFLATE:
+        raise ParameterError(
+            f"a robot radius of {robot_radius:g} m is {cells:.3g} cells of {cell_size:g} m: "
+            f"more than the {MAX_INFLATE:,} enlargement steps there can be"
+        )
+    steps = max(0, math.ceil(cells - 0.5 - 1e-9))
     while (steps + 0.5) * cell_size < robot_radius * (1 - 1e-12):
         steps += 1
     return steps
@@ -457,7 +467,8 @@ def auto_walls(grid: Any, *, inflate: int = 1, share: float = AUTO_SHADED_SHARE)
     """
     if not (0.0 <= share <= 1.0):
         raise ParameterError(f"share must be from 0 to 1, not {share!r}")
-    cells, _, _ = _core.auto_walls(as_grid(grid), inflate=operator.index(inflate), share=share)
+    steps = plan_options(inflate=inflate).inflate  # checked as a plan's
+    cells, _, _ = _core.auto_walls(as_grid(grid), inflate=steps, share=share)
     return cells
 
 

@@ -307,7 +307,10 @@ def sized_options(
     if source is click.core.ParameterSource.COMMANDLINE:
         raise BadInput("give --robot-radius or --inflate, not both")
     if cell_size is None:
-        raise BadInput("--robot-radius needs the map's cell size (a ROS map, or --cell)")
+        raise BadInput(
+            "--robot-radius needs the map's cell size: a ROS map has one, a PNG may carry "
+            "a cell_size text chunk"
+        )
     return options.replace(inflate=caplan.api.inflation_for(robot_radius, cell_size))
 
 

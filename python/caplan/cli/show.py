@@ -80,13 +80,16 @@ def warn(message: str) -> None:
 
 
 def quantity(value: float, unit: str = "", digits: int = 3) -> str:
-    """A number as people read it: thousands separated, fixed-point with at most
-    ``digits`` decimals (fewer for large values, none for whole ones), and its unit.
+    """A number as people read them: thousands separated, fixed-point with at most
+    ``digits`` decimals and about six significant digits (none after the point from
+    100,000 up; whole numbers have none), and its unit.
 
     Examples
     --------
     >>> quantity(3364730.0), quantity(3.86, "m"), quantity(486.5), quantity(0.0012345, "m")
     ('3,364,730', '3.86 m', '486.5', '0.00123 m')
+    >>> quantity(3391.2421), quantity(189076.6), quantity(float("inf"), "m")
+    ('3,391.24', '189,077', '∞ m')
     """
     if not math.isfinite(value):
         text = "∞" if value > 0 else "-∞" if value < 0 else "—"
@@ -96,11 +99,12 @@ def quantity(value: float, unit: str = "", digits: int = 3) -> str:
         text = f"{value:.{digits}g}"
     else:
         magnitude = abs(value)
-        decimals = (
-            digits
-            if magnitude >= 1 or magnitude == 0
-            else digits - 1 - math.floor(math.log10(magnitude))
-        )
-        decimals = max(0, min(decimals, 12) - (0 if magnitude < 1000 else 2))
-        text = f"{value:,.{decimals}f}".rstrip("0").rstrip(".")
+        if magnitude >= 1:
+            whole_digits = math.floor(math.log10(magnitude)) + 1
+            decimals = max(0, min(digits, 6 - whole_digits))
+        else:
+            decimals = min(digits - 1 - math.floor(math.log10(magnitude)), 12)
+        text = f"{value:,.{decimals}f}"
+        if decimals:
+            text = text.rstrip("0").rstrip(".")
     return f"{text} {unit}".rstrip()

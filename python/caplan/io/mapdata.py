@@ -96,9 +96,14 @@ class MapData:
             if not math.isfinite(number):
                 raise ParameterError(f"{name} must be a finite number of metres, not {value!r}")
             point.append(number)
-        column = math.floor((point[0] - origin_x) / size)
-        row = self.grid.shape[0] - 1 - math.floor((point[1] - origin_y) / size)
-        return column, row
+        # A point far enough away overflows to an infinite quotient: it is as far
+        # outside as 2^62 cells are, which keeps it outside without a huge integer.
+        far = float(2**62)
+        cells = [
+            math.floor(max(-far, min(far, (number - origin) / size)))
+            for number, origin in zip(point, (origin_x, origin_y), strict=True)
+        ]
+        return cells[0], self.grid.shape[0] - 1 - cells[1]
 
     def to_metres(self, cells: npt.ArrayLike) -> np.ndarray:
         """The centres of ``(x, y)`` cells in the map frame, in metres.
