@@ -100,17 +100,39 @@ def options(*decorators: Callable[[F], F]) -> Callable[[F], F]:
     return apply
 
 
+def _pair(value: str, number: Callable[[str], Any]) -> tuple[Any, Any]:
+    """``X,Y`` as two numbers of ``number`` (``ValueError`` for anything else)."""
+    parts = value.replace(" ", "").split(",")
+    if len(parts) != 2:
+        raise ValueError
+    return number(parts[0]), number(parts[1])
+
+
 def parse_point(value: str | None, name: str) -> tuple[int, int] | None:
     """``X,Y`` as a pair of ints, ``None`` for ``None``."""
     if value is None:
         return None
-    parts = value.replace(" ", "").split(",")
     try:
-        if len(parts) != 2:
-            raise ValueError
-        return int(parts[0]), int(parts[1])
+        return _pair(value, int)
     except ValueError:
         raise BadInput(f"{name} must be X,Y with integer X and Y, not {value!r}") from None
+
+
+def _finite(text: str) -> float:
+    number = float(text)
+    if not math.isfinite(number):
+        raise ValueError
+    return number
+
+
+def parse_metres(value: str | None, name: str) -> tuple[float, float] | None:
+    """``X,Y`` as a pair of finite floats, ``None`` for ``None``."""
+    if value is None:
+        return None
+    try:
+        return _pair(value, _finite)
+    except ValueError:
+        raise BadInput(f"{name} must be X,Y in metres, finite numbers, not {value!r}") from None
 
 
 def check_outputs(
@@ -345,22 +367,6 @@ def picture_outputs(output_help: str, animate_help: str) -> Callable[[F], F]:
         click.option("--animate", type=click.Path(path_type=Path), help=animate_help),
         click.option("--overwrite", is_flag=True, help="Replace output files that exist."),
     )
-
-
-def parse_metres(value: str | None, name: str) -> tuple[float, float] | None:
-    """``X,Y`` as a pair of finite floats, ``None`` for ``None``."""
-    if value is None:
-        return None
-    parts = value.replace(" ", "").split(",")
-    try:
-        if len(parts) != 2:
-            raise ValueError
-        x, y = float(parts[0]), float(parts[1])
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise ValueError
-    except ValueError:
-        raise BadInput(f"{name} must be X,Y in metres, finite numbers, not {value!r}") from None
-    return x, y
 
 
 def cell_of_metres(data: MapData, value: str | None, name: str) -> tuple[int, int] | None:
