@@ -26,6 +26,7 @@ const WHOLE_FROM: usize = 8;
 
 /// The goal distance of every cell in ticks, with the count of cells at each tick
 /// (the largest tick is the wave's step count).
+#[derive(Clone)]
 pub(crate) struct TickField {
     width: usize,
     height: usize,

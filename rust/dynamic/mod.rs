@@ -54,6 +54,7 @@ pub(crate) fn shielded<R>(work: impl FnOnce() -> R) -> R {
 }
 
 /// How the planner keeps its goal distance.
+#[derive(Clone)]
 enum Field {
     /// Exact with a wave clock: in ticks, repaired at every change.
     Ticks(Box<TickField>),
@@ -95,6 +96,7 @@ pub struct RouteResult {
 /// assert_eq!(kept.route, whole.route);
 /// assert_eq!(kept.field.values(), whole.field.values());
 /// ```
+#[derive(Clone)]
 pub struct Planner {
     options: PlanOptions,
     costs: Costs,
@@ -103,6 +105,17 @@ pub struct Planner {
     lattice: DynamicLattice,
     field: Field,
     last_update: Update,
+}
+
+impl std::fmt::Debug for Planner {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("Planner")
+            .field("shape", &self.shape())
+            .field("goal", &self.goal)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Planner {

@@ -31,6 +31,7 @@
 //! ```
 
 pub mod controller;
+pub mod movers;
 pub mod navigator;
 pub mod noise;
 pub mod record;
@@ -39,6 +40,7 @@ mod simulation;
 pub mod world;
 
 pub use controller::{Command, Controller, Driver, Phase, Step};
+pub use movers::Mover;
 pub use navigator::{Action, Finish, Navigator};
 pub use noise::{Noise, Rng, Slip, Streams};
 pub use record::{Contact, Fix, Outcome, PlanRecord, Run, Sample, Summary, TrueWheels};
@@ -76,6 +78,36 @@ pub struct Options {
     pub heading: Option<f64>,
     /// Disturbances injected at known times.
     pub slips: Vec<Slip>,
+    /// Moving obstacles of the world: the camera shows them to the planner at each
+    /// fix, and the robot's disc collides with them.
+    pub movers: Vec<Mover>,
+    /// Walkers of a person's size added to them, seeded by the run's seed
+    /// ([`movers::people`]).
+    pub people: usize,
+    /// How the robot waits when obstacles move and no route is left.
+    pub waiting: Waiting,
+}
+
+/// How long a robot without a route waits among moving obstacles: it stands still and
+/// the camera looks again every `interval` seconds; after `timeout` seconds without a
+/// route the run ends blocked. On a map whose obstacles do not move, no route ends the
+/// run at once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Waiting {
+    /// Seconds between two looks of the camera.
+    pub interval: f64,
+    /// Seconds without a route before the run ends.
+    pub timeout: f64,
+}
+
+impl Default for Waiting {
+    /// A look every half second, blocked after 30 s.
+    fn default() -> Self {
+        Waiting {
+            interval: 0.5,
+            timeout: 30.0,
+        }
+    }
 }
 
 impl Default for Options {
@@ -93,7 +125,17 @@ impl Default for Options {
             route: None,
             heading: None,
             slips: Vec::new(),
+            movers: Vec::new(),
+            people: 0,
+            waiting: Waiting::default(),
         }
+    }
+}
+
+impl Options {
+    /// Whether anything in the world moves.
+    pub fn moving(&self) -> bool {
+        !self.movers.is_empty() || self.people > 0
     }
 }
 
@@ -135,7 +177,8 @@ fn simulate_keeping(
 ) -> Result<Run, Error> {
     validate(options)?;
     let navigator = Navigator::new(grid, start, goal, options)?;
-    let mut simulation = Simulation::new(grid, goal, options, navigator, samples);
+    let movers = movers_of(grid, (start, goal), options)?;
+    let mut simulation = Simulation::new(grid, goal, options, (navigator, movers), samples);
     let outcome = simulation.run()?;
     Ok(simulation.finish(outcome))
 }
@@ -152,8 +195,9 @@ pub fn simulate_many(
     seeds: &[u64],
 ) -> Result<Vec<Run>, Error> {
     validate(options)?;
-    // Checks the map, endpoints and the rest once, before any run.
+    // Checks the map, endpoints, obstacles and the rest once, before any run.
     Navigator::new(grid, start, goal, options)?;
+    movers_of(grid, (start, goal), options)?;
     let token = crate::cancel::current();
     let samples = (MAX_TOTAL_SAMPLES / seeds.len().max(1)).clamp(MIN_SAMPLES, MAX_SAMPLES);
     seeds
@@ -168,6 +212,24 @@ pub fn simulate_many(
             })
         })
         .collect()
+}
+
+/// The moving obstacles of a run: those of `options`, checked on the map, then its
+/// walkers, seeded by its seed.
+///
+/// # Errors
+/// [`Error::Parameter`] for a moving obstacle that does not fit the map, or walkers
+/// on a map where no person fits.
+fn movers_of(
+    grid: &Grid<'_>,
+    ends: (Point, Point),
+    options: &Options,
+) -> Result<Vec<Mover>, Error> {
+    for (index, mover) in options.movers.iter().enumerate() {
+        mover.validate(index + 1, Some((grid.width(), grid.height())))?;
+    }
+    let walkers = movers::people(grid, options.people, options.seed, &[ends.0, ends.1])?;
+    Ok(options.movers.iter().cloned().chain(walkers).collect())
 }
 
 /// Checks what the navigator does not: the error model, the time limit, the slips.
@@ -186,6 +248,13 @@ fn validate(options: &Options) -> Result<(), Error> {
              {MAX_PERIODS:.0e}; give a shorter time limit (--max-time)",
             options.max_time
         )));
+    }
+    for waited in [options.waiting.interval, options.waiting.timeout] {
+        if !(waited.is_finite() && waited > 0.0) {
+            return Err(Error::Parameter(format!(
+                "waiting times must be positive finite numbers of seconds, not {waited}"
+            )));
+        }
     }
     for slip in &options.slips {
         if ![slip.time, slip.dx, slip.dy, slip.dtheta]
@@ -207,3 +276,5 @@ pub(crate) fn centre(cell: Point, size: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_moving;

@@ -12,15 +12,14 @@
 //! The simulation ([`super::simulate`]) owns one, and so does the Webots controller that
 //! `caplan export-webots` writes: both drive with exactly this logic.
 
-use super::controller::{Command, Driver, Step};
+use super::controller::{Command, Driver, Phase, Step};
 use super::robot::{arc_step, Pose};
 use super::{centre, Options, PlanRecord};
+use crate::dynamic::Planner;
 use crate::error::Error;
 use crate::grid::Grid;
 use crate::lattice::Point;
 use crate::metrics::Metrics;
-use crate::options::{Diffusion, PlanOptions};
-use crate::planner::plan;
 
 /// Arrivals allowed within one control period before the navigator declares itself
 /// stuck (a route whose every next cell is already reached cannot be driven).
@@ -47,6 +46,8 @@ pub enum Finish {
     AtGoal,
     /// A plan found no route.
     NoRoute,
+    /// Among moving obstacles, no route was left for the waiting time.
+    Blocked,
     /// The controller arrived at target after target without moving.
     Stuck,
 }
@@ -58,6 +59,7 @@ impl Finish {
             Finish::RouteEnd => "route end",
             Finish::AtGoal => "at goal",
             Finish::NoRoute => "no route",
+            Finish::Blocked => "blocked",
             Finish::Stuck => "stuck",
         }
     }
@@ -96,6 +98,12 @@ pub struct Navigator {
     /// Plans made, the first included (the records stop at [`MAX_PLAN_RECORDS`]).
     plan_count: usize,
     planned: Option<Metrics>,
+    /// The planner every plan reads, kept as the camera's map changes (none for a
+    /// given route).
+    planner: Option<Planner>,
+    /// While no route is left among moving obstacles: periods until the camera looks
+    /// again, and periods waited.
+    waiting: Option<(u64, u64)>,
 }
 
 /// The most plans a navigator keeps the record of (each holds a route).
@@ -169,6 +177,8 @@ impl Navigator {
             plans: Vec::new(),
             plan_count: 0,
             planned: None,
+            planner: None,
+            waiting: None,
         };
         match &options.route {
             Some(route) => {
@@ -183,6 +193,7 @@ impl Navigator {
                 });
             }
             None => {
+                navigator.planner = Some(Planner::new(grid, goal, &options.plan)?);
                 if !navigator.replan(start, 0.0)? {
                     navigator.done = Some(Finish::NoRoute);
                 }
@@ -228,6 +239,22 @@ impl Navigator {
         }
         if self.awaiting_fix {
             return Action::Fix;
+        }
+        let interval = self.periods(self.options.waiting.interval);
+        if let Some((left, waited)) = &mut self.waiting {
+            if *left == 0 {
+                // Looks again after another interval unless this fix ends the wait (a
+                // fix off the free floor keeps it).
+                *left = interval;
+                self.awaiting_fix = true;
+                return Action::Fix;
+            }
+            (*left, *waited) = (*left - 1, *waited + 1);
+            return Action::Wheels(Command {
+                left: 0.0,
+                right: 0.0,
+                phase: Phase::Idle,
+            });
         }
         for _ in 0..ARRIVALS_PER_PERIOD {
             let target = self.targets[self.next_target];
@@ -285,10 +312,54 @@ impl Navigator {
             }
             return Ok(());
         }
-        if !self.replan(cell, time)? {
+        if self.replan(cell, time)? {
+            self.waiting = None;
+        } else if self.options.moving() {
+            self.wait();
+        } else {
             self.done = Some(Finish::NoRoute);
         }
         Ok(())
+    }
+
+    /// Stands still until the camera looks again, or ends blocked once the waiting
+    /// time is over.
+    fn wait(&mut self) {
+        let waited = self.waiting.map_or(0, |(_, waited)| waited);
+        if waited >= self.periods(self.options.waiting.timeout) {
+            self.done = Some(Finish::Blocked);
+            return;
+        }
+        self.waiting = Some((self.periods(self.options.waiting.interval), waited));
+    }
+
+    /// Control periods in `seconds`, at least one.
+    fn periods(&self, seconds: f64) -> u64 {
+        let period = self.options.controller.control_period;
+        (seconds / period).ceil().max(1.0) as u64
+    }
+
+    /// The camera's view of the map, moving obstacles included: the planner is
+    /// repaired where it differs from the last one. Returns whether any cell changed.
+    ///
+    /// # Errors
+    /// Those of [`Planner::update`]: a map of another shape or values, or the goal
+    /// blocked (the camera keeps the goal's cell free).
+    pub fn observe(&mut self, cells: &[u8]) -> Result<bool, Error> {
+        match &mut self.planner {
+            Some(planner) => Ok(planner.update(cells)?.cells_changed > 0),
+            None => Ok(false),
+        }
+    }
+
+    /// The planner every plan reads (none for a given route).
+    pub fn planner(&self) -> Option<&Planner> {
+        self.planner.as_ref()
+    }
+
+    /// Whether the robot stands waiting for a route.
+    pub fn waiting(&self) -> bool {
+        self.waiting.is_some()
     }
 
     /// The cell of a measured pose if it lies in the map on a free cell.
@@ -302,21 +373,19 @@ impl Navigator {
         matches!(self.cells[cell.1 * self.width + cell.0], 0).then_some(cell)
     }
 
-    /// Plans from `cell` and follows the route; `false` without a route.
+    /// Plans from `cell` and follows the route; `false` without a route. The planner
+    /// keeps its field between plans, so a replan on an unchanged map reads the route
+    /// off it (docs/model.md §9).
     fn replan(&mut self, cell: Point, time: f64) -> Result<bool, Error> {
-        // Only the route counts: an exact diffusion may stop at the robot's cell.
-        let mut options: PlanOptions = self.options.plan;
-        if options.diffusion == Diffusion::Exact {
-            options.diffusion = Diffusion::StopAtStart;
-        }
-        let grid =
-            Grid::new(self.width, self.height, &self.cells)?.with_cell_size(self.cell_size)?;
-        let result = plan(&grid, cell, self.goal, &options)?;
-        let Some(route) = result.route else {
+        let Some(planner) = &mut self.planner else {
+            return Ok(false);
+        };
+        let found = planner.route(cell)?;
+        let Some(route) = found.route else {
             return Ok(false);
         };
         if self.plans.is_empty() {
-            self.planned = result.metrics;
+            self.planned = found.metrics;
         }
         self.plan_count += 1;
         if self.plans.len() == MAX_PLAN_RECORDS {
@@ -328,7 +397,7 @@ impl Navigator {
             moves: self.moves,
             cell,
             route: route.cells.clone(),
-            shading_dropped: result.shading_dropped,
+            shading_dropped: found.shading_dropped,
         });
         self.follow(route.cells);
         Ok(true)

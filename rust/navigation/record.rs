@@ -2,6 +2,7 @@
 //! the summary measures.
 
 use super::controller::Phase;
+use super::movers::Mover;
 use super::robot::Pose;
 use crate::lattice::Point;
 use crate::metrics::Metrics;
@@ -16,17 +17,20 @@ pub enum Outcome {
     Missed,
     /// A plan or replan found no route.
     NoRoute,
+    /// Among moving obstacles, no route was left for the waiting time.
+    Blocked,
     /// The simulated time ran out.
     Timeout,
 }
 
 impl Outcome {
-    /// `reached`, `missed`, `no route` or `timeout`.
+    /// `reached`, `missed`, `no route`, `blocked` or `timeout`.
     pub fn name(self) -> &'static str {
         match self {
             Outcome::Reached => "reached",
             Outcome::Missed => "missed",
             Outcome::NoRoute => "no route",
+            Outcome::Blocked => "blocked",
             Outcome::Timeout => "timeout",
         }
     }
@@ -77,15 +81,18 @@ pub struct Fix {
     pub cell: (i64, i64),
 }
 
-/// The start of a contact with a wall or obstacle.
+/// The start of a contact with a wall, an obstacle or a moving obstacle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
     /// Simulated seconds.
     pub time: f64,
     /// The robot's centre, metres.
     pub position: (f64, f64),
-    /// The solid cell touched (outside the map when a coordinate is out of range).
+    /// The solid cell touched (outside the map when a coordinate is out of range; the
+    /// cell of its top-left corner for a moving obstacle).
     pub cell: (i64, i64),
+    /// The moving obstacle touched (its index in [`Run::movers`]), if it was one.
+    pub mover: Option<usize>,
 }
 
 /// The robot's true constants in a run, drawn by the error model.
@@ -134,11 +141,18 @@ pub struct Summary {
     pub heading_drift_final: f64,
     /// Largest heading error of the odometry, degrees.
     pub heading_drift_max: f64,
-    /// Contacts with walls or obstacles (each begins when the disc starts touching).
+    /// Contacts with walls or obstacles of the map (each begins when the disc starts
+    /// touching).
     pub contacts: usize,
+    /// Contacts with moving obstacles, counted apart.
+    pub mover_contacts: usize,
+    /// Seconds spent touching moving obstacles.
+    pub mover_contact_time: f64,
+    /// Seconds spent waiting for a route among moving obstacles.
+    pub waiting_time: f64,
     /// Time of the first contact, seconds.
     pub first_contact: Option<f64>,
-    /// Seconds spent touching.
+    /// Seconds spent touching walls or obstacles of the map.
     pub contact_time: f64,
     /// Length of the first route's polyline, metres.
     pub planned_length: f64,
@@ -163,6 +177,8 @@ pub struct Run {
     pub contacts: Vec<Contact>,
     /// The true wheel radii and axle of this run.
     pub wheels: TrueWheels,
+    /// The moving obstacles of the run: those given, then the walkers.
+    pub movers: Vec<Mover>,
     /// The measures.
     pub summary: Summary,
 }

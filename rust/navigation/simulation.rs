@@ -2,11 +2,12 @@
 //! stepped period by period while the [`Navigator`] drives.
 
 use super::controller::{Command, Phase};
+use super::movers::Mover;
 use super::navigator::{Action, Finish, Navigator};
 use super::noise::{Slip, Streams};
 use super::record::{Contact, Fix, Outcome, Run, Sample, Summary, TrueWheels};
 use super::robot::{arc_step, wrap_angle, Pose};
-use super::world::World;
+use super::world::{Overlap, World};
 use super::{centre, Options};
 use crate::error::Error;
 use crate::grid::Grid;
@@ -78,6 +79,8 @@ impl Trajectory {
 /// camera, and the record.
 pub(super) struct Simulation<'a> {
     goal: Point,
+    /// The map as the camera would see it without moving obstacles.
+    cells: Vec<u8>,
     options: &'a Options,
     world: World,
     streams: Streams,
@@ -86,7 +89,8 @@ pub(super) struct Simulation<'a> {
     /// The wheels' shaft angles, radians.
     shafts: [f64; 2],
     navigator: Navigator,
-    touching: bool,
+    /// What the disc touched in the last sub-step.
+    touching: Option<Option<usize>>,
     time: f64,
     trajectory: Trajectory,
     /// Periods sampled for the summary (all of them, whatever the trajectory keeps).
@@ -105,7 +109,7 @@ impl<'a> Simulation<'a> {
         grid: &Grid<'_>,
         goal: Point,
         options: &'a Options,
-        navigator: Navigator,
+        (navigator, movers): (Navigator, Vec<Mover>),
         samples: usize,
     ) -> Simulation<'a> {
         let robot = options.robot;
@@ -124,14 +128,15 @@ impl<'a> Simulation<'a> {
         slips.sort_by(|a, b| a.time.total_cmp(&b.time));
         Simulation {
             goal,
+            cells: grid.cells().to_vec(),
             options,
-            world: World::new(grid, robot.radius()),
+            world: World::new(grid, robot.radius()).with_movers(movers),
             streams,
             wheels,
             pose: navigator.estimate(),
             shafts: [0.0; 2],
             navigator,
-            touching: false,
+            touching: None,
             time: 0.0,
             trajectory: Trajectory::new(samples),
             periods: 0,
@@ -149,6 +154,11 @@ impl<'a> Simulation<'a> {
         // The disc may not fit its start cell (a 71 mm e-puck in 70 mm cells by a wall).
         self.push_out_of_walls();
         self.navigator.encoders(self.readings());
+        if !self.world.movers().is_empty() && self.navigator.finish().is_none() {
+            // The camera sees where the obstacles stand before the first move.
+            let measured = self.camera();
+            self.navigator.fix(measured, 0.0)?;
+        }
         let period = self.options.controller.control_period;
         let mut period_index: u64 = 0;
         loop {
@@ -156,6 +166,11 @@ impl<'a> Simulation<'a> {
             self.time = period_index as f64 * period;
             if self.time > self.options.max_time {
                 return Ok(Outcome::Timeout);
+            }
+            if !self.world.movers().is_empty() {
+                // The obstacles move on; one that reached the robot pushes it.
+                self.world.set_time(self.time);
+                self.push_out_of_walls();
             }
             self.inject_slips();
             let command = loop {
@@ -178,6 +193,7 @@ impl<'a> Simulation<'a> {
     fn outcome(&self, finish: Finish) -> Outcome {
         match finish {
             Finish::NoRoute => Outcome::NoRoute,
+            Finish::Blocked => Outcome::Blocked,
             Finish::Stuck => Outcome::Timeout,
             Finish::RouteEnd | Finish::AtGoal => {
                 let cell = self.world.cell_of(self.pose.x, self.pose.y);
@@ -197,8 +213,43 @@ impl<'a> Simulation<'a> {
             .map(|angle| (angle / resolution).round() * resolution)
     }
 
-    /// The overhead camera's measurement of the true pose.
+    /// The overhead camera's measurement of the true pose; among moving obstacles it
+    /// shows the navigator the map with the cells they cover, all but the robot's own
+    /// cell and the goal.
     fn camera(&mut self) -> Pose {
+        let measured = self.measure();
+        if !self.world.movers().is_empty() {
+            let mut seen = self.cells.clone();
+            let (width, height) = (self.world.width(), self.world.height());
+            let mut covered = Vec::new();
+            for mover in self.world.movers() {
+                mover.cells(
+                    self.time,
+                    self.world.cell_size(),
+                    (width, height),
+                    &mut covered,
+                );
+            }
+            for cell in covered {
+                seen[cell] = 2;
+            }
+            let (x, y) = self.world.cell_of(measured.x, measured.y);
+            let robot = (x >= 0 && y >= 0 && (x as usize) < width && (y as usize) < height)
+                .then(|| y as usize * width + x as usize);
+            let goal = self.goal.1 * width + self.goal.0;
+            for cell in robot.into_iter().chain([goal]) {
+                seen[cell] = self.cells[cell];
+            }
+            // Shapes and codes are the map's, and the goal is kept free: this cannot fail.
+            if self.navigator.observe(&seen).is_err() {
+                debug_assert!(false, "the camera's map was refused");
+            }
+        }
+        measured
+    }
+
+    /// The camera's measurement of the true pose, recorded as a fix.
+    fn measure(&mut self) -> Pose {
         let noise = self.options.noise;
         let camera = &mut self.streams.camera;
         let measured = Pose {
@@ -219,12 +270,14 @@ impl<'a> Simulation<'a> {
 
     fn push_out_of_walls(&mut self) {
         if let Some(overlap) = self.world.overlap(self.pose.x, self.pose.y) {
-            let (x, y) = self.world.push_out((self.pose.x, self.pose.y));
-            self.pose.x = x;
-            self.pose.y = y;
-            if !self.touching {
-                self.record_contact(self.time, overlap.cell);
+            if let Some((x, y)) = self.world.push_out((self.pose.x, self.pose.y)) {
+                self.pose.x = x;
+                self.pose.y = y;
             }
+            if self.touching != Some(overlap.mover) {
+                self.record_contact(self.time, overlap);
+            }
+            self.touching = Some(overlap.mover);
         }
     }
 
@@ -239,16 +292,23 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    fn record_contact(&mut self, time: f64, cell: (i64, i64)) {
-        self.summary.contacts += 1;
-        self.summary.first_contact.get_or_insert(time);
+    /// A contact beginning: with the map's walls and obstacles, or (counted apart) a
+    /// moving obstacle.
+    fn record_contact(&mut self, time: f64, overlap: Overlap) {
+        if overlap.mover.is_some() {
+            self.summary.mover_contacts += 1;
+        } else {
+            self.summary.contacts += 1;
+            self.summary.first_contact.get_or_insert(time);
+        }
         if self.contacts.len() == MAX_EVENTS {
             return;
         }
         self.contacts.push(Contact {
             time,
             position: (self.pose.x, self.pose.y),
-            cell,
+            cell: overlap.cell,
+            mover: overlap.mover,
         });
     }
 
@@ -312,16 +372,20 @@ impl<'a> Simulation<'a> {
                 theta: moved.theta,
             };
             match touched {
-                Some(cell) => {
-                    if !self.touching {
+                Some(overlap) => {
+                    if self.touching != Some(overlap.mover) {
                         let time = self.time + (index + 1) as f64 / substeps as f64 * period;
-                        self.record_contact(time, cell);
+                        self.record_contact(time, overlap);
                     }
-                    self.touching = true;
+                    self.touching = Some(overlap.mover);
                     touched_now = true;
-                    self.summary.contact_time += period / substeps as f64;
+                    if overlap.mover.is_some() {
+                        self.summary.mover_contact_time += period / substeps as f64;
+                    } else {
+                        self.summary.contact_time += period / substeps as f64;
+                    }
                 }
-                None => self.touching = false,
+                None => self.touching = None,
             }
         }
         self.shafts[0] += left;
@@ -335,7 +399,11 @@ impl<'a> Simulation<'a> {
                 self.summary.turning_deg += (self.pose.theta - heading_before).abs().to_degrees();
             }
             Phase::Drive => self.summary.driving_time += period,
-            Phase::Idle => {}
+            Phase::Idle => {
+                if self.navigator.waiting() {
+                    self.summary.waiting_time += period;
+                }
+            }
         }
     }
 
@@ -368,6 +436,7 @@ impl<'a> Simulation<'a> {
             contacts: self.contacts,
             wheels: self.wheels,
             summary: self.summary,
+            movers: self.world.movers().to_vec(),
         }
     }
 }

@@ -6,12 +6,16 @@
 //! body's radius; it touches a cell when the nearest point of the square lies closer to
 //! its centre than the radius.
 //!
+//! Moving obstacles ([`super::movers`]) are solid too, where they stand at the time
+//! set with [`World::set_time`].
+//!
 //! A move that would make the disc overlap a solid cell is resolved as [`ContactMode`]
 //! says: `Slide` pushes the centre back out along the contact normal (the robot slides
 //! along the wall, its wheels slipping), `Stop` keeps the centre where it was (the
 //! robot is blocked and only turns). The wheels turn either way, so the encoders go on
 //! counting: the odometry does not notice the contact.
 
+use super::movers::Mover;
 use crate::error::Error;
 use crate::grid::Grid;
 
@@ -48,7 +52,7 @@ impl ContactMode {
     }
 }
 
-/// The solid cells of a map and the robot's disc.
+/// The solid cells of a map, its moving obstacles and the robot's disc.
 #[derive(Clone, Debug)]
 pub struct World {
     width: usize,
@@ -56,6 +60,9 @@ pub struct World {
     solid: Vec<bool>,
     cell_size: f64,
     radius: f64,
+    movers: Vec<Mover>,
+    /// Where the movers stand now, metres: `[left, top, right, bottom]`.
+    rectangles: Vec<[f64; 4]>,
 }
 
 /// The deepest overlap of the disc with a solid cell.
@@ -66,8 +73,10 @@ pub struct Overlap {
     /// Unit vector from the cell towards the disc's centre.
     pub normal: (f64, f64),
     /// The solid cell `(x, y)`; outside the map when a coordinate is negative or past
-    /// the edge.
+    /// the edge; for a moving obstacle, the cell of its top-left corner.
     pub cell: (i64, i64),
+    /// The moving obstacle touched (its index), `None` for a wall or obstacle cell.
+    pub mover: Option<usize>,
 }
 
 impl World {
@@ -84,7 +93,41 @@ impl World {
                 .collect(),
             cell_size: grid.cell_size(),
             radius,
+            movers: Vec::new(),
+            rectangles: Vec::new(),
         }
+    }
+
+    /// The world with `movers` in it, placed where they are at time 0.
+    pub fn with_movers(mut self, movers: Vec<Mover>) -> World {
+        self.movers = movers;
+        self.set_time(0.0);
+        self
+    }
+
+    /// Places the moving obstacles where they are at `time` seconds.
+    pub fn set_time(&mut self, time: f64) {
+        let size = self.cell_size;
+        self.rectangles = self
+            .movers
+            .iter()
+            .map(|mover| mover.rectangle(time, size))
+            .collect();
+    }
+
+    /// The moving obstacles.
+    pub fn movers(&self) -> &[Mover] {
+        &self.movers
+    }
+
+    /// Columns of the map.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Rows of the map.
+    pub fn height(&self) -> usize {
+        self.height
     }
 
     /// The cell size, metres.
@@ -108,65 +151,45 @@ impl World {
         )
     }
 
-    /// The deepest overlap of the disc centred at `(x, y)` with a solid cell, if any.
+    /// The deepest overlap of the disc centred at `(x, y)` with a solid cell or a
+    /// moving obstacle, if any.
     pub fn overlap(&self, x: f64, y: f64) -> Option<Overlap> {
         let size = self.cell_size;
         let (low_x, low_y) = self.cell_of(x - self.radius, y - self.radius);
         let (high_x, high_y) = self.cell_of(x + self.radius, y + self.radius);
-        let mut deepest: Option<Overlap> = None;
-        for row in low_y..=high_y {
-            for column in low_x..=high_x {
-                if !self.is_solid(column, row) {
-                    continue;
-                }
+        let cells = (low_y..=high_y)
+            .flat_map(|row| (low_x..=high_x).map(move |column| (column, row)))
+            .filter(|&(column, row)| self.is_solid(column, row))
+            .filter_map(|(column, row)| {
                 let (left, top) = (column as f64 * size, row as f64 * size);
-                let nearest_x = x.clamp(left, left + size);
-                let nearest_y = y.clamp(top, top + size);
-                let (dx, dy) = (x - nearest_x, y - nearest_y);
-                let distance = dx.hypot(dy);
-                let overlap = if distance > 0.0 {
-                    if distance >= self.radius {
-                        continue;
-                    }
-                    Overlap {
-                        depth: self.radius - distance,
-                        normal: (dx / distance, dy / distance),
-                        cell: (column, row),
-                    }
-                } else {
-                    // The centre is inside the square: leave by its nearest side.
-                    let sides = [
-                        (x - left, (-1.0, 0.0)),
-                        (left + size - x, (1.0, 0.0)),
-                        (y - top, (0.0, -1.0)),
-                        (top + size - y, (0.0, 1.0)),
-                    ];
-                    let (inside, normal) =
-                        sides
-                            .into_iter()
-                            .fold((f64::INFINITY, (0.0, 0.0)), |best, side| {
-                                if side.0 < best.0 {
-                                    side
-                                } else {
-                                    best
-                                }
-                            });
-                    Overlap {
-                        depth: self.radius + inside,
-                        normal,
-                        cell: (column, row),
-                    }
-                };
-                let deeper = match deepest {
-                    Some(best) => overlap.depth > best.depth,
-                    None => true,
-                };
-                if deeper {
-                    deepest = Some(overlap);
-                }
-            }
-        }
-        deepest
+                let (depth, normal) =
+                    box_overlap((x, y), self.radius, [left, top, left + size, top + size])?;
+                Some(Overlap {
+                    depth,
+                    normal,
+                    cell: (column, row),
+                    mover: None,
+                })
+            });
+        let movers = self
+            .rectangles
+            .iter()
+            .enumerate()
+            .filter_map(|(index, &rectangle)| {
+                let (depth, normal) = box_overlap((x, y), self.radius, rectangle)?;
+                Some(Overlap {
+                    depth,
+                    normal,
+                    cell: self.cell_of(rectangle[0], rectangle[1]),
+                    mover: Some(index),
+                })
+            });
+        cells
+            .chain(movers)
+            .fold(None, |deepest: Option<Overlap>, overlap| match deepest {
+                Some(best) if best.depth >= overlap.depth => Some(best),
+                _ => Some(overlap),
+            })
     }
 
     /// Moves the disc's centre from `from` (free of overlap) towards `to` as `mode`
@@ -176,40 +199,78 @@ impl World {
         from: (f64, f64),
         to: (f64, f64),
         mode: ContactMode,
-    ) -> ((f64, f64), Option<(i64, i64)>) {
+    ) -> ((f64, f64), Option<Overlap>) {
         let Some(first) = self.overlap(to.0, to.1) else {
             return (to, None);
         };
         match mode {
             ContactMode::Stop => {
                 if self.overlap(from.0, from.1).is_none() {
-                    (from, Some(first.cell))
+                    (from, Some(first))
                 } else {
-                    // Already overlapping (placed so, or pushed by a slip): slide out.
-                    (self.push_out(to), Some(first.cell))
+                    // Already overlapping (placed so, pushed by a slip or by a moving
+                    // obstacle): slide out.
+                    (self.push_out(to).unwrap_or(from), Some(first))
                 }
             }
-            ContactMode::Slide => (self.push_out(to), Some(first.cell)),
+            ContactMode::Slide => (self.push_out(to).unwrap_or(from), Some(first)),
         }
     }
 
-    /// The centre pushed out of every solid cell along the contact normals.
-    pub fn push_out(&self, point: (f64, f64)) -> (f64, f64) {
+    /// The disc's centre pushed out of what it overlaps, along the contact normals.
+    ///
+    /// Among moving obstacles a disc caught between one and a wall may have nowhere
+    /// to go: `None` when the pushes would carry it further than a cell and a radius,
+    /// and the caller keeps it where it was (squeezed, in contact).
+    pub fn push_out(&self, point: (f64, f64)) -> Option<(f64, f64)> {
         // A tiny extra push keeps the resolved disc from touching again by rounding.
         let margin = 1e-9 * self.cell_size;
-        let mut point = point;
+        let mut pushed = point;
         for _ in 0..8 {
-            let Some(overlap) = self.overlap(point.0, point.1) else {
+            let Some(overlap) = self.overlap(pushed.0, pushed.1) else {
                 break;
             };
             let push = overlap.depth + margin;
-            point = (
-                point.0 + overlap.normal.0 * push,
-                point.1 + overlap.normal.1 * push,
+            pushed = (
+                pushed.0 + overlap.normal.0 * push,
+                pushed.1 + overlap.normal.1 * push,
             );
         }
-        point
+        let moved = (pushed.0 - point.0).hypot(pushed.1 - point.1);
+        let squeezed = !self.movers.is_empty() && moved > self.cell_size + self.radius;
+        (!squeezed).then_some(pushed)
     }
+}
+
+/// How deep a disc at `centre` of `radius` reaches into the box `[left, top, right,
+/// bottom]`, and the unit vector from the box towards the centre; `None` apart.
+fn box_overlap(
+    (x, y): (f64, f64),
+    radius: f64,
+    [left, top, right, bottom]: [f64; 4],
+) -> Option<(f64, (f64, f64))> {
+    let (dx, dy) = (x - x.clamp(left, right), y - y.clamp(top, bottom));
+    let distance = dx.hypot(dy);
+    if distance > 0.0 {
+        return (distance < radius).then(|| (radius - distance, (dx / distance, dy / distance)));
+    }
+    // The centre is inside the box: leave by its nearest side.
+    let sides = [
+        (x - left, (-1.0, 0.0)),
+        (right - x, (1.0, 0.0)),
+        (y - top, (0.0, -1.0)),
+        (bottom - y, (0.0, 1.0)),
+    ];
+    let (inside, normal) = sides
+        .into_iter()
+        .fold((f64::INFINITY, (0.0, 0.0)), |best, side| {
+            if side.0 < best.0 {
+                side
+            } else {
+                best
+            }
+        });
+    Some((radius + inside, normal))
 }
 
 /// The map's wall and obstacle cells as few axis-aligned boxes: rows of equal cells
@@ -298,7 +359,7 @@ mod tests {
         let from = (0.055, 0.12);
         let to = (0.07, 0.14);
         let (reached, touched) = world.resolve(from, to, ContactMode::Slide);
-        assert_eq!(touched, Some((1, 1)));
+        assert_eq!(touched.map(|overlap| overlap.cell), Some((1, 1)));
         assert!((reached.0 - 0.06).abs() < 1e-9, "{reached:?}");
         assert!((reached.1 - 0.14).abs() < 1e-12);
         let (stopped, _) = world.resolve(from, to, ContactMode::Stop);
@@ -308,7 +369,7 @@ mod tests {
     #[test]
     fn a_centre_inside_a_cell_leaves_by_the_nearest_side() {
         let world = world("...\n.#.\n...");
-        let out = world.push_out((0.11, 0.15));
+        let out = world.push_out((0.11, 0.15)).unwrap();
         assert!(world.overlap(out.0, out.1).is_none());
         assert!(out.0 < 0.1 - 0.04 + 1e-9, "{out:?}");
     }
@@ -330,6 +391,23 @@ mod tests {
             assert_eq!(count, u8::from(cells[index] != 0), "cell {index}");
         }
         assert_eq!(boxes.len(), 5, "{boxes:?}");
+    }
+
+    #[test]
+    fn moving_obstacles_are_solid_where_they_stand() {
+        let door = Mover {
+            size: (1, 1),
+            waypoints: vec![(0.0, 0.0), (2.0, 0.0)],
+            speed: 0.1,
+            looping: false,
+            delay: 0.0,
+        };
+        let mut world = world("...\n...").with_movers(vec![door]);
+        assert_eq!(world.overlap(0.05, 0.13).unwrap().mover, Some(0));
+        assert!(world.overlap(0.25, 0.15).is_none());
+        world.set_time(2.0);
+        assert!(world.overlap(0.05, 0.15).is_none());
+        assert_eq!(world.overlap(0.25, 0.13).unwrap().mover, Some(0));
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //! origin at the map's top-left corner, θ from +x towards +y.
 
 mod classes;
+mod movers;
 mod navigator;
 mod run;
 
@@ -15,6 +16,7 @@ use super::options::PyPlanOptions;
 use crate::error::Error;
 use crate::navigation::{self, ContactMode, Noise, Options, Slip};
 use classes::{PyController, PyNoise, PyRobot};
+pub use movers::PyMovingObstacle;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -25,8 +27,12 @@ use run::{PyRun, Setup};
 /// options `plan`, the `robot`, the `noise` model, the `controller`, the `contact` mode
 /// (`"slide"` along a wall or `"stop"` against it), `max_time` (simulated seconds), a
 /// `route` of `(x, y)` cells to drive instead of planning (nothing is replanned then),
-/// the initial `heading_deg` (`None`: facing the first move) and `slips`, disturbances
-/// `(time, dx, dy, dtheta_deg)` injected while the encoders notice nothing.
+/// the initial `heading_deg` (`None`: facing the first move), `slips`, disturbances
+/// `(time, dx, dy, dtheta_deg)` injected while the encoders notice nothing,
+/// `obstacles` (`MovingObstacle`s) and `people` (seeded walkers of a person's size),
+/// which the camera shows the planner at every fix, and how a robot without a route
+/// among them waits: a look every `wait_interval` seconds, blocked after
+/// `blocked_timeout`.
 #[pyclass(name = "SimulationOptions", module = "caplan._core", frozen)]
 pub struct PySimulationOptions {
     options: Options,
@@ -36,7 +42,7 @@ pub struct PySimulationOptions {
 }
 
 /// The keyword arguments of `SimulationOptions`.
-const SIMULATION_KEYWORDS: [&str; 9] = [
+const SIMULATION_KEYWORDS: [&str; 13] = [
     "plan",
     "robot",
     "noise",
@@ -46,6 +52,10 @@ const SIMULATION_KEYWORDS: [&str; 9] = [
     "route",
     "heading_deg",
     "slips",
+    "obstacles",
+    "people",
+    "wait_interval",
+    "blocked_timeout",
 ];
 
 #[pymethods]
@@ -63,6 +73,17 @@ impl PySimulationOptions {
         let route: Option<Vec<(i128, i128)>> = keywords.get("route")?;
         let heading_deg: Option<f64> = keywords.get("heading_deg")?;
         let slips: Vec<(f64, f64, f64, f64)> = keywords.get("slips")?.unwrap_or_default();
+        let obstacles: Vec<PyMovingObstacle> = keywords.get("obstacles")?.unwrap_or_default();
+        let people: usize = keywords.get("people")?.unwrap_or(0);
+        let default_wait = navigation::Waiting::default();
+        let waiting = navigation::Waiting {
+            interval: keywords
+                .get("wait_interval")?
+                .unwrap_or(default_wait.interval),
+            timeout: keywords
+                .get("blocked_timeout")?
+                .unwrap_or(default_wait.timeout),
+        };
         let robot = robot.unwrap_or_else(|| PyRobot::from(navigation::Robot::EPUCK));
         let noise = noise.unwrap_or_else(|| PyNoise::from(Noise::MEDIUM));
         let controller =
@@ -99,6 +120,9 @@ impl PySimulationOptions {
                     dtheta: dtheta_deg.to_radians(),
                 })
                 .collect(),
+            movers: obstacles.iter().map(PyMovingObstacle::core).collect(),
+            people,
+            waiting,
         };
         options.plan.costs()?;
         Ok(PySimulationOptions {
@@ -220,6 +244,7 @@ pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<run::PyRoutePlan>()?;
     module.add_class::<run::PyFix>()?;
     module.add_class::<run::PyContact>()?;
+    module.add_class::<PyMovingObstacle>()?;
     module.add_class::<navigator::PyNavigator>()?;
     module.add_function(wrap_pyfunction!(py_simulate, module)?)?;
     module.add_function(wrap_pyfunction!(py_solid_boxes, module)?)?;

@@ -4,9 +4,10 @@
 use super::super::convert::{array_2d, points_array};
 use super::super::plan::PyMetrics;
 use super::classes::{PyController, PyNoise, PyRobot};
-use crate::navigation::{Contact, Fix, PlanRecord, Run, Summary};
-use numpy::ndarray::Array1;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use super::movers::PyMovingObstacle;
+use crate::navigation::{Contact, Fix, Mover, PlanRecord, Run, Summary};
+use numpy::ndarray::{Array1, Array3};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
@@ -57,8 +58,10 @@ record_class! {
     /// `final_error` from the goal cell's centre at the end; `drift_*` and
     /// `heading_drift_*` between the odometry's estimate and the true pose; `contacts`
     /// touches of a wall or obstacle (`first_contact` the time of the first, `None`
-    /// without one; `contact_time` the time spent touching); `planned_length` the first
-    /// route's polyline.
+    /// without one; `contact_time` the time spent touching); `mover_contacts` and
+    /// `mover_contact_time` the same with moving obstacles, counted apart;
+    /// `waiting_time` the time stood waiting for a route among them; `planned_length`
+    /// the first route's polyline.
     PySummary as "Summary" from Summary, {
         travel_time: f64,
         turning_time: f64,
@@ -78,6 +81,9 @@ record_class! {
         contacts: usize,
         first_contact: Option<f64>,
         contact_time: f64,
+        mover_contacts: usize,
+        mover_contact_time: f64,
+        waiting_time: f64,
         planned_length: f64,
     }
 }
@@ -98,14 +104,17 @@ pub struct PyFix {
     cell: (i64, i64),
 }
 
-/// The start of a contact: time, the robot's centre (metres) and the solid cell
-/// touched (a coordinate out of range for the outside of the map).
+/// The start of a contact: time, the robot's centre (metres), the solid cell touched
+/// (a coordinate out of range for the outside of the map; a moving obstacle's top-left
+/// cell) and `mover`, the index of the moving obstacle touched (`None` for the map's
+/// walls and obstacles).
 #[pyclass(name = "Contact", module = "caplan._core", frozen, get_all)]
 #[derive(Clone, Debug, PartialEq)]
 pub struct PyContact {
     time: f64,
     position: (f64, f64),
     cell: (i64, i64),
+    mover: Option<usize>,
 }
 
 #[pymethods]
@@ -129,6 +138,7 @@ impl PyContact {
         dict.set_item("time", self.time)?;
         dict.set_item("position", self.position)?;
         dict.set_item("cell", self.cell)?;
+        dict.set_item("mover", self.mover)?;
         Ok(dict)
     }
 }
@@ -171,7 +181,8 @@ pub struct Setup {
 
 /// One simulated run. `outcome` is `"reached"` (the route was driven to its end and
 /// the robot stands in the goal cell), `"missed"` (it believes it is there but is not),
-/// `"no route"` or `"timeout"`. The arrays hold one row per control step and one at the
+/// `"no route"`, `"blocked"` (no route left among moving obstacles for the waiting
+/// time) or `"timeout"`. The arrays hold one row per control step and one at the
 /// end: `times` (T,), `poses` (T, 3) the true `(x, y, θ)`, `odometry` (T, 3) the
 /// estimate, `wheel_speeds` (T, 2) the commanded wheel speeds (rad/s) held until the
 /// next row, `phases` (T,) uint8 (0 idle, 1 turn, 2 drive), `touching` (T,) whether the
@@ -200,6 +211,8 @@ pub struct PyRun {
     robot: PyRobot,
     noise: PyNoise,
     controller: PyController,
+    /// The moving obstacles: those given, then the walkers.
+    movers: Py<PyTuple>,
 }
 
 impl PyRun {
@@ -221,6 +234,7 @@ impl PyRun {
             time: contact.time,
             position: contact.position,
             cell: contact.cell,
+            mover: contact.mover,
         });
         let wheels = PyDict::new(py);
         wheels.set_item("left_radius", run.wheels.left_radius)?;
@@ -283,6 +297,15 @@ impl PyRun {
             robot: setup.robot.clone(),
             noise: setup.noise.clone(),
             controller: setup.controller.clone(),
+            movers: tuple(
+                run.movers
+                    .iter()
+                    .map(|mover| {
+                        let mover = PyMovingObstacle::from(mover.clone());
+                        Ok(Py::new(py, mover)?.into_bound(py).into_any())
+                    })
+                    .collect::<PyResult<_>>()?,
+            )?,
         })
     }
 }
@@ -315,6 +338,32 @@ impl PyRun {
         Ok(Some(plans.get_item(0)?.getattr("route")?.unbind()))
     }
 
+    /// Where the moving obstacles stand at each of `times` (seconds): a float64
+    /// `(len(times), movers, 4)` array of `left, top, right, bottom` in metres.
+    fn movers_at<'py>(
+        &self,
+        py: Python<'py>,
+        times: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let movers: Vec<Mover> = self
+            .movers
+            .bind(py)
+            .iter()
+            .map(|mover| Ok(mover.cast::<PyMovingObstacle>()?.get().core()))
+            .collect::<PyResult<_>>()?;
+        let flat: Vec<f64> = times
+            .iter()
+            .flat_map(|&time| {
+                movers
+                    .iter()
+                    .flat_map(move |mover| mover.rectangle(time, self.cell_size))
+            })
+            .collect();
+        Ok(Array3::from_shape_vec((times.len(), movers.len(), 4), flat)
+            .expect("four values per mover and time")
+            .into_pyarray(py))
+    }
+
     /// The run as JSON-ready data; `trajectory` adds the per-step arrays as lists.
     #[pyo3(signature = (*, trajectory = false))]
     fn to_dict<'py>(&self, py: Python<'py>, trajectory: bool) -> PyResult<Bound<'py, PyDict>> {
@@ -343,6 +392,7 @@ impl PyRun {
         dict.set_item("plans", listed(&self.plans)?)?;
         dict.set_item("fixes", listed(&self.fixes)?)?;
         dict.set_item("contacts", listed(&self.contacts)?)?;
+        dict.set_item("movers", listed(&self.movers)?)?;
         if trajectory {
             let steps = PyDict::new(py);
             for (name, array) in [
