@@ -266,6 +266,10 @@ class SimulationOptions:
         route: list[_Point] | None = None,
         heading_deg: float | None = None,
         slips: list[tuple[float, float, float, float]] = ...,
+        obstacles: list[MovingObstacle] = ...,
+        people: int = 0,
+        wait_interval: float = 0.5,
+        blocked_timeout: float = 30.0,
     ) -> SimulationOptions: ...
     plan: PlanOptions
     robot: Robot
@@ -294,6 +298,9 @@ class Summary:
     contacts: int
     first_contact: float | None
     contact_time: float
+    mover_contacts: int
+    mover_contact_time: float
+    waiting_time: float
     planned_length: float
     def to_dict(self) -> dict[str, Any]: ...
 
@@ -319,6 +326,24 @@ class Contact:
     time: float
     position: tuple[float, float]
     cell: _Point
+    mover: int | None
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class MovingObstacle:
+    def __new__(
+        cls,
+        size: tuple[int, int],
+        waypoints: list[tuple[float, float]],
+        speed: float,
+        loop: bool = False,
+        delay: float = 0.0,
+    ) -> MovingObstacle: ...
+    size: tuple[int, int]
+    waypoints: list[tuple[float, float]]
+    speed: float
+    loop: bool
+    delay: float
     def to_dict(self) -> dict[str, Any]: ...
 
 @final
@@ -346,6 +371,8 @@ class Run:
     noise: Noise
     controller: Controller
     route: npt.NDArray[np.int32] | None
+    movers: tuple[MovingObstacle, ...]
+    def movers_at(self, times: list[float]) -> npt.NDArray[np.float64]: ...
     def to_dict(self, *, trajectory: bool = False) -> dict[str, Any]: ...
 
 def simulate(

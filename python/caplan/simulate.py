@@ -12,7 +12,12 @@ replanning every 5 moves. :func:`simulate` repeats that experiment in caplan's R
   distance rolled, systematic wheel-radius and axle errors drawn once per run, and the
   camera's measurement error; ``"none"`` is the ideal robot;
 - **world**: the robot's disc collides with the map's real walls and obstacles (not
-  the enlarged ones); it slides along them or stops, and each contact is recorded.
+  the enlarged ones); it slides along them or stops, and each contact is recorded;
+- **moving obstacles** (:class:`MovingObstacle`, :mod:`caplan.obstacles`) and seeded
+  walkers of a person's size: the camera shows the cells they cover to the planner at
+  every fix, which repairs its goal distance there (:class:`caplan.Planner`); without a
+  route the robot waits, looking again every ``wait_interval`` seconds, and reports
+  ``"blocked"`` after ``blocked_timeout``. Contacts with them are counted apart.
 
 Coordinates: cells are ``(x, y)``, x the column and y the row, origin at the top-left
 cell, as in the map image. Poses are ``(x, y, θ)`` in metres in the same frame: x along
@@ -40,6 +45,7 @@ import numpy as np
 from caplan import _core
 from caplan.api import PlanOptions, as_grid, as_point, plan_options, with_robot_radius
 from caplan.errors import ParameterError
+from caplan.obstacles import MovingObstacle
 
 #: Cell size of the paper's E3, metres: used when the map gives none.
 DEFAULT_CELL_SIZE = 0.07
@@ -68,6 +74,14 @@ ROBOTS: Mapping[str, Any] = {"epuck": Robot()}
 
 #: The most runs one call simulates.
 MAX_RUNS = 10_000
+
+#: The most seeded walkers of a run.
+MAX_PEOPLE = 1000
+
+#: How a robot without a route among moving obstacles waits, seconds: it looks again
+#: every interval and reports ``"blocked"`` after the timeout.
+DEFAULT_WAIT_INTERVAL = 0.5
+DEFAULT_BLOCKED_TIMEOUT = 30.0
 
 
 @dataclass(frozen=True)
@@ -110,6 +124,21 @@ def _slips(slips: Iterable[Slip]) -> list[tuple[float, float, float, float]]:
     return out
 
 
+def _obstacles(obstacles: Iterable[Any]) -> list[Any]:
+    out = list(obstacles)
+    for obstacle in out:
+        if not isinstance(obstacle, MovingObstacle):
+            raise TypeError(f"obstacles must be MovingObstacle objects, not {obstacle!r}")
+    return out
+
+
+def _seconds(value: float, name: str) -> float:
+    seconds = float(value)
+    if not (seconds > 0 and math.isfinite(seconds)):
+        raise ParameterError(f"{name} must be a positive number of seconds, not {value!r}")
+    return seconds
+
+
 def simulation_options(
     *,
     options: PlanOptions | None = None,
@@ -121,14 +150,22 @@ def simulation_options(
     route: Any = None,
     heading_deg: float | None = None,
     slips: Iterable[Slip] = (),
+    obstacles: Iterable[Any] = (),
+    people: int = 0,
+    wait_interval: float = DEFAULT_WAIT_INTERVAL,
+    blocked_timeout: float = DEFAULT_BLOCKED_TIMEOUT,
     **fields: Any,
 ) -> Any:
     """The core's ``SimulationOptions`` of a run: the plan options (``options`` with
     ``fields`` replaced), the robot, the error model (a :class:`Noise` or a model name),
     the controller, the contact mode, the time limit, a route to drive instead of
-    planning, the initial heading and the injected slips."""
+    planning, the initial heading, the injected slips, the moving obstacles and seeded
+    walkers, and how a robot without a route among them waits."""
     if contact not in CONTACT_MODES:
         raise ParameterError(f"contact must be one of {', '.join(CONTACT_MODES)}, not {contact!r}")
+    walkers = operator.index(people)
+    if not 0 <= walkers <= MAX_PEOPLE:
+        raise ParameterError(f"people must be from 0 to {MAX_PEOPLE}, not {people}")
     return _core.SimulationOptions(
         plan=plan_options(options, **fields),
         robot=Robot() if robot is None else robot,
@@ -139,6 +176,10 @@ def simulation_options(
         route=_route(route),
         heading_deg=None if heading_deg is None else float(heading_deg),
         slips=_slips(slips),
+        obstacles=_obstacles(obstacles),
+        people=walkers,
+        wait_interval=_seconds(wait_interval, "wait_interval"),
+        blocked_timeout=_seconds(blocked_timeout, "blocked_timeout"),
     )
 
 
@@ -189,8 +230,11 @@ def simulate(
         robot), ``controller``, ``contact`` (``"slide"`` or ``"stop"``), ``max_time``
         (simulated seconds), ``route`` (an (N, 2) array of cells to drive instead of
         planning; nothing is replanned then), ``heading_deg`` (initial heading, from +x
-        towards +y; ``None`` faces the first move), ``slips``; and the plan options
-        (``options=`` and its fields, as for :func:`caplan.plan`).
+        towards +y; ``None`` faces the first move), ``slips``, ``obstacles``
+        (:class:`MovingObstacle` objects, e.g. from :func:`caplan.obstacles.read_obstacles`),
+        ``people`` (seeded walkers of a person's size), ``wait_interval`` and
+        ``blocked_timeout`` (seconds; how a robot without a route among them waits);
+        and the plan options (``options=`` and its fields, as for :func:`caplan.plan`).
 
     Returns
     -------
@@ -250,6 +294,8 @@ SPREAD_FIELDS: tuple[str, ...] = (
     "drift_max",
     "contacts",
     "first_contact",
+    "mover_contacts",
+    "waiting_time",
 )
 
 

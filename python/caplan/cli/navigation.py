@@ -34,9 +34,12 @@ from caplan.cli.common import (
 )
 from caplan.cli.show import print_json, quantity, say, stdout, warn
 from caplan.io import MapData
+from caplan.obstacles import obstacles_to_data, read_obstacles
 from caplan.simulate import (
     CONTACT_MODES,
+    DEFAULT_BLOCKED_TIMEOUT,
     DEFAULT_CELL_SIZE,
+    MAX_PEOPLE,
     NOISE_MODELS,
     ROBOTS,
     Controller,
@@ -196,16 +199,25 @@ def _summary_table(run: Simulation, title: str) -> Table:
     )
     first = "" if s.first_contact is None else f", first at {s.first_contact:.2f} s"
     table.add_row("contacts", f"{s.contacts}{first}")
+    if run.movers:
+        table.add_row(
+            "moving obstacles",
+            f"{len(run.movers)}: {s.mover_contacts} contacts ({s.mover_contact_time:.2f} s), "
+            f"waited {s.waiting_time:.2f} s for a route",
+        )
     return table
 
 
 def _runs_table(runs: list[Simulation], title: str) -> Table:
     table = Table(title=title)
+    moving = any(run.movers for run in runs)
     columns = ("seed", "outcome", "time s", "rot.", "driven m", "dev. mm", "final mm")
-    for column in (*columns, "contacts"):
+    extra = ("contacts", "moving", "waited s") if moving else ("contacts",)
+    for column in (*columns, *extra):
         table.add_column(column, justify="left" if column == "outcome" else "right")
     for run in runs:
         s = run.summary
+        moved = (str(s.mover_contacts), f"{s.waiting_time:.2f}") if moving else ()
         table.add_row(
             str(run.seed),
             run.outcome,
@@ -215,12 +227,15 @@ def _runs_table(runs: list[Simulation], title: str) -> Table:
             f"{s.deviation_mean * 1e3:.1f}/{s.deviation_max * 1e3:.0f}",
             f"{s.final_error * 1e3:.2f}",
             str(s.contacts),
+            *moved,
         )
     table.caption = "rot.: rotations in place; dev.: mean/max distance from the planned route"
+    if moving:
+        table.caption += "; moving: contacts with moving obstacles"
     return table
 
 
-def _spread_table(summary: dict[str, Any], title: str) -> Table:
+def _spread_table(summary: dict[str, Any], title: str, *, moving: bool) -> Table:
     table = Table(title=title)
     for column in ("measure", "mean", "std", "min", "max"):
         table.add_column(column, justify="left" if column == "measure" else "right")
@@ -237,7 +252,11 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
         "drift_max": (1e3, "mm"),
         "contacts": (1, ""),
         "first_contact": (1, "s"),
+        "mover_contacts": (1, ""),
+        "waiting_time": (1, "s"),
     }
+    if not moving:
+        del units["mover_contacts"], units["waiting_time"]
     for name, (factor, unit) in units.items():
         values = summary[name]
         if values is None:
@@ -288,6 +307,28 @@ def _spread_table(summary: dict[str, Any], title: str) -> Table:
     show_default=True,
     help="Simulated seconds after which a run gives up.",
 )
+@click.option(
+    "--obstacles",
+    "obstacles_file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help='Moving obstacles, a JSON file: {"obstacles": [{"size": [columns, rows], '
+    '"waypoints": [[x, y], ...], "speed": m/s, "delay": s, "loop": false}, ...]} '
+    "(cells; the rectangle's top-left corner passes the waypoints).",
+)
+@click.option(
+    "--people",
+    type=click.IntRange(min=0, max=MAX_PEOPLE),
+    default=0,
+    show_default=True,
+    help="Seeded walkers of a person's size (0.45 m) wandering the free floor.",
+)
+@click.option(
+    "--blocked-timeout",
+    type=click.FloatRange(min=0, min_open=True),
+    default=DEFAULT_BLOCKED_TIMEOUT,
+    show_default=True,
+    help="Seconds a robot without a route among moving obstacles waits before it reports blocked.",
+)
 @picture_outputs(
     "Write a picture of the planned route and the driven trajectories.",
     "Write an animated GIF of the first run.",
@@ -306,6 +347,9 @@ def simulate(
     runs: int,
     contact: str,
     max_time: float,
+    obstacles_file: Path | None,
+    people: int,
+    blocked_timeout: float,
     as_json: bool,
     output: Path | None,
     animate: Path | None,
@@ -320,10 +364,15 @@ def simulate(
     on the grid and the route is planned again from its actual cell. Its disc collides
     with the map's real walls and obstacles. Reports travel time, rotations, distance,
     deviation from the route, final error, odometry drift and contacts. Without
-    --inflate or --robot-radius the enlargement keeps the robot's body clear. Exit code
-    0 when every run reached the goal, 1 otherwise, 2 for bad input.
+    --inflate or --robot-radius the enlargement keeps the robot's body clear.
+
+    Moving obstacles (--obstacles, --people) are seen by the camera at every fix and
+    the route is repaired around them; without a route the robot waits and reports
+    blocked after --blocked-timeout. Contacts with them are counted apart. Exit code 0
+    when every run reached the goal, 1 otherwise, 2 for bad input.
     """
     check_outputs([output, animate], overwrite, pictures=(output,), animations=(animate,))
+    obstacles = [] if obstacles_file is None else read_obstacles(obstacles_file)
     data = read_map(map_file)
     start_point, goal_point = where.resolve(data)
     size = _cell_size(data, cell)
@@ -343,6 +392,9 @@ def simulate(
         runs=runs,
         contact=contact,
         max_time=max_time,
+        obstacles=obstacles,
+        people=people,
+        blocked_timeout=blocked_timeout,
     )
     first = simulations[0]
     if output is not None or animate is not None:
@@ -367,6 +419,8 @@ def simulate(
             "noise": {"model": noise.lower(), **model.to_dict()},
             "controller": controller.to_dict(),
             "contact": contact,
+            **obstacles_to_data(obstacles),
+            "people": people,
             "runs": [run.to_dict() for run in simulations],
             "spread": summary,
             "warnings": warnings,
@@ -379,7 +433,8 @@ def simulate(
             stdout.print(_summary_table(first, f"{title}, seed {seed}"))
         else:
             stdout.print(_runs_table(simulations, title))
-            stdout.print(_spread_table(summary, f"spread over {runs} runs"))
+            moving = bool(first.movers)
+            stdout.print(_spread_table(summary, f"spread over {runs} runs", moving=moving))
     for note in warnings:
         warn(note)
     for path, what in ((output, "trajectory"), (animate, "animation")):

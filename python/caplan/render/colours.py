@@ -90,6 +90,8 @@ TRAJECTORY_COLOURS: Mapping[str, RGB] = MappingProxyType(
         "fix": (150, 60, 210),  # camera fixes: purple dots
         "contact": (220, 20, 20),  # contacts with walls and obstacles: red rings
         "robot": (255, 140, 0),  # the robot's body (a ring) at the end or the frame's time
+        "moving obstacle": (90, 90, 200),  # doors, carts and people where they stand: blue
+        "moving path": (170, 170, 230),  # where the moving obstacles go: light blue
     }
 )
 

@@ -92,6 +92,29 @@ def _draw_run(
         )
 
 
+def _draw_movers(
+    draw: ImageDraw.ImageDraw, run: Simulation, time: float, per_metre: float, *, paths: bool
+) -> None:
+    """The run's moving obstacles where they stand at ``time`` (filled rectangles),
+    and with ``paths`` the lines their centres follow."""
+    if not run.movers:
+        return
+    if paths:
+        for mover in run.movers:
+            columns, rows = mover.size
+            half = np.array([columns / 2, rows / 2])
+            centres = (np.asarray(mover.waypoints, float) + half) * run.cell_size
+            if mover.loop and len(centres) > 2:
+                centres = np.vstack([centres, centres[:1]])
+            if len(centres) > 1:
+                draw.line(_pixels(centres, per_metre), fill=TRAJECTORY_COLOURS["moving path"])
+    for left, top, right, bottom in (run.movers_at([time])[0] * per_metre).tolist():
+        draw.rectangle(
+            (left, top, max(left, right - 1), max(top, bottom - 1)),
+            fill=TRAJECTORY_COLOURS["moving obstacle"],
+        )
+
+
 def _draw_robot(draw: ImageDraw.ImageDraw, run: Simulation, index: int, per_metre: float) -> None:
     x, y, theta = run.poses[index].tolist()
     radius = max(3.0, run.robot.diameter / 2 * per_metre)
@@ -112,6 +135,8 @@ def _caption(run: Simulation, count: int) -> str:
         f"{run.variant}: {run.outcome} in {int(minutes)}'{seconds:04.1f}\", "
         f"{s.rotations} rotations, {s.distance:.2f} m driven, {s.contacts} contacts"
     )
+    if run.movers:
+        text += f", {s.mover_contacts} with moving obstacles"
     if count > 1:
         text += f" (seed {run.seed}; {count} runs drawn)"
     return text
@@ -127,6 +152,8 @@ def _legend(run: Simulation) -> list[tuple[str, RGB]]:
         entries.append(("replans / camera fixes", TRAJECTORY_COLOURS["replanned"]))
     if run.contacts:
         entries.append(("contacts", TRAJECTORY_COLOURS["contact"]))
+    if run.movers:
+        entries.append(("moving obstacles", TRAJECTORY_COLOURS["moving obstacle"]))
     entries += [("start", STATE_COLOURS[5]), ("goal", STATE_COLOURS[6])]
     return entries
 
@@ -145,7 +172,8 @@ def render_trajectory(
     purple), its odometry's belief (thin, teal), its camera fixes (purple dots), its
     contacts (red rings) and its robot at the end (an orange ring of the body's size,
     with its heading); the true path of the first run is drawn in orange, those of the
-    others thinner in light orange.
+    others thinner in light orange. Moving obstacles are drawn where they stand at the
+    end of the first run (blue), with the paths they follow (light blue).
 
     Parameters
     ----------
@@ -191,6 +219,7 @@ def render_trajectory(
         _draw_run(
             draw, run, per_metre, width=1, details=False, colour=TRAJECTORY_COLOURS["other runs"]
         )
+    _draw_movers(draw, first, float(first.times[-1]), per_metre, paths=True)
     _draw_run(draw, first, per_metre, width=2)
     _draw_robot(draw, first, len(first.times) - 1, per_metre)
     if not labels:
@@ -208,8 +237,8 @@ def render_animation(
     frames: int = 120,
     scale: int | None = None,
 ) -> list[Image.Image]:
-    """Draw a run as frames for a GIF: the trajectory so far and the robot at evenly
-    spaced times, the last frame at the end of the run.
+    """Draw a run as frames for a GIF: the trajectory so far, the robot and the moving
+    obstacles at evenly spaced times, the last frame at the end of the run.
 
     Parameters
     ----------
@@ -257,6 +286,7 @@ def render_animation(
     for index in indices.tolist():
         image = base.copy()
         draw = ImageDraw.Draw(image)
+        _draw_movers(draw, run, float(run.times[index]), per_metre, paths=False)
         _draw_run(draw, run, per_metre, upto=index)
         _draw_robot(draw, run, index, per_metre)
         minutes, seconds = divmod(float(run.times[index]), 60)
