@@ -115,3 +115,25 @@ def test_corners_of_a_real_ros_map(sample_data):
         data.to_metres([(0, 383), (383, 0), (0, 0)]),
         [[-9.975, -9.975], [9.175, 9.175], [-9.975, 9.175]],
     )
+
+
+def test_a_yaw_that_is_not_applied_is_warned_about_once(tmp_path, sample_data):
+    from click.testing import CliRunner
+
+    from caplan.cli import main
+
+    source = sample_data / "ros" / "turtlebot3_world"
+    yaml = (source / "map.yaml").read_text().replace("0.000000]", "0.300000]")
+    assert "0.300000]" in yaml
+    (tmp_path / "map.yaml").write_text(yaml)
+    (tmp_path / "map.pgm").write_bytes((source / "map.pgm").read_bytes())
+    plan = ["plan", str(tmp_path / "map.yaml"), "--start", "-2.0,-0.5", "--goal", "2.0,0.5"]
+    route = ["--route", str(tmp_path / "route.csv")]
+    for arguments in ([*plan, "--units", "m"], [*plan, "--units", "m", *route]):
+        result = CliRunner().invoke(main, arguments)
+        assert result.stderr.count("yaw (0.3 rad) is not applied") == 1, result.stderr
+    cells = ["plan", str(tmp_path / "map.yaml"), "--start", "160,193", "--goal", "240,173"]
+    result = CliRunner().invoke(main, [*cells, "--route", str(tmp_path / "cells.csv")])
+    assert result.stderr.count("yaw (0.3 rad) is not applied") == 1, result.stderr
+    result = CliRunner().invoke(main, cells)
+    assert "yaw" not in result.stderr

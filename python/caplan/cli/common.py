@@ -19,6 +19,7 @@ import click
 
 import caplan
 from caplan import output, render
+from caplan.cli.show import warn
 from caplan.errors import CaplanError
 from caplan.io import DEFAULT_MAX_CELLS, MapData, load_map
 from caplan.routes import route_format
@@ -388,6 +389,16 @@ def cell_of_metres(data: MapData, value: str | None, name: str) -> tuple[int, in
     return x, y
 
 
+def warn_unapplied_yaw(data: MapData) -> None:
+    """Warn that a map origin's yaw is not applied to metres (most of ROS ignores it too)."""
+    yaw = data.origin[2]
+    if yaw != 0:
+        warn(
+            f"{data.source}: the origin's yaw ({yaw:g} rad) is not applied: metres run "
+            "along the map's columns and rows, as most ROS tools read them"
+        )
+
+
 def endpoints(
     data: MapData, start: str | None, goal: str | None, units: str = "cells"
 ) -> tuple[tuple[int, int], tuple[int, int]]:
@@ -396,6 +407,7 @@ def endpoints(
     if units == "m":
         if data.cell_size is None:
             raise BadInput(f"{data.source}: the map has no cell size; --units m needs one")
+        warn_unapplied_yaw(data)
         start_point, goal_point = (
             cell_of_metres(data, value, name)
             for value, name in ((start, "--start"), (goal, "--goal"))

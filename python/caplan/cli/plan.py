@@ -24,6 +24,7 @@ from caplan.cli.common import (
     route_inputs,
     scale_option,
     sized_options,
+    warn_unapplied_yaw,
 )
 from caplan.cli.show import print_json, quantity, say, shading_warning, stdout, warn
 from caplan.codes import FREE, GOAL, SHADED, START
@@ -176,6 +177,8 @@ def plan(
         picture = render.render_overlay(result.lattice, {result.variant: result.route}, scale=scale)
         render.save_picture(picture, output, overwrite=overwrite)
     if route_path is not None and result.route is not None:
+        if where.units != "m" and data.cell_size is not None:
+            warn_unapplied_yaw(data)
         write_route(route_path, result.route, data, overwrite=overwrite)
     warnings = plan_warnings(result, data.walls)
     if as_json:
