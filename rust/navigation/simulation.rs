@@ -89,8 +89,10 @@ pub(super) struct Simulation<'a> {
     /// The wheels' shaft angles, radians.
     shafts: [f64; 2],
     navigator: Navigator,
-    /// What the disc touched in the last sub-step.
-    touching: Option<Option<usize>>,
+    /// Whether the disc touched the map's walls and obstacles, and each moving
+    /// obstacle, in the last sub-step: a contact begins when one starts touching.
+    touching_cells: bool,
+    touching_movers: Vec<bool>,
     time: f64,
     trajectory: Trajectory,
     /// Periods sampled for the summary (all of them, whatever the trajectory keeps).
@@ -126,6 +128,7 @@ impl<'a> Simulation<'a> {
         };
         let mut slips = options.slips.clone();
         slips.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let mover_count = movers.len();
         Simulation {
             goal,
             cells: grid.cells().to_vec(),
@@ -136,7 +139,8 @@ impl<'a> Simulation<'a> {
             pose: navigator.estimate(),
             shafts: [0.0; 2],
             navigator,
-            touching: None,
+            touching_cells: false,
+            touching_movers: vec![false; mover_count],
             time: 0.0,
             trajectory: Trajectory::new(samples),
             periods: 0,
@@ -168,9 +172,10 @@ impl<'a> Simulation<'a> {
                 return Ok(Outcome::Timeout);
             }
             if !self.world.movers().is_empty() {
-                // The obstacles move on; one that reached the robot pushes it.
+                // The obstacles move on: one that reaches the robot touches it, and the
+                // robot leaves it as it drives (they do not push it through walls).
                 self.world.set_time(self.time);
-                self.push_out_of_walls();
+                self.touch((self.pose.x, self.pose.y), self.time);
             }
             self.inject_slips();
             let command = loop {
@@ -269,16 +274,41 @@ impl<'a> Simulation<'a> {
     }
 
     fn push_out_of_walls(&mut self) {
-        if let Some(overlap) = self.world.overlap(self.pose.x, self.pose.y) {
-            if let Some((x, y)) = self.world.push_out((self.pose.x, self.pose.y)) {
+        let at = (self.pose.x, self.pose.y);
+        if self.world.overlap(at.0, at.1).is_some() {
+            self.touch(at, self.time);
+            if let Some((x, y)) = self.world.push_out(at) {
                 self.pose.x = x;
                 self.pose.y = y;
             }
-            if self.touching != Some(overlap.mover) {
-                self.record_contact(self.time, overlap);
-            }
-            self.touching = Some(overlap.mover);
         }
+    }
+
+    /// Notes what the disc centred `at` touches at `time`: a contact begins with the
+    /// map or with each moving obstacle that was not touched in the last sub-step.
+    /// Returns whether it touches the map, and whether it touches a moving obstacle.
+    fn touch(&mut self, at: (f64, f64), time: f64) -> (bool, bool) {
+        let cells = self.world.cell_overlap(at.0, at.1);
+        if let Some(overlap) = cells {
+            if !self.touching_cells {
+                self.record_contact(time, overlap);
+            }
+        }
+        self.touching_cells = cells.is_some();
+        let mut now = vec![false; self.touching_movers.len()];
+        let overlaps: Vec<Overlap> = self.world.mover_overlaps(at.0, at.1).collect();
+        for overlap in overlaps {
+            let Some(index) = overlap.mover else {
+                continue;
+            };
+            if !self.touching_movers[index] {
+                self.record_contact(time, overlap);
+            }
+            now[index] = true;
+        }
+        let movers = now.iter().any(|&touching| touching);
+        self.touching_movers = now;
+        (cells.is_some(), movers)
     }
 
     fn inject_slips(&mut self) {
@@ -362,30 +392,22 @@ impl<'a> Simulation<'a> {
             }
             let moved = arc_step(self.pose, left_ground, right_ground, wheels.axle);
             let from = (self.pose.x, self.pose.y);
-            let (position, touched) =
-                self.world
-                    .resolve(from, (moved.x, moved.y), self.options.contact);
+            let to = (moved.x, moved.y);
+            let (position, _) = self.world.resolve(from, to, self.options.contact);
             self.summary.distance += (position.0 - from.0).hypot(position.1 - from.1);
             self.pose = Pose {
                 x: position.0,
                 y: position.1,
                 theta: moved.theta,
             };
-            match touched {
-                Some(overlap) => {
-                    if self.touching != Some(overlap.mover) {
-                        let time = self.time + (index + 1) as f64 / substeps as f64 * period;
-                        self.record_contact(time, overlap);
-                    }
-                    self.touching = Some(overlap.mover);
-                    touched_now = true;
-                    if overlap.mover.is_some() {
-                        self.summary.mover_contact_time += period / substeps as f64;
-                    } else {
-                        self.summary.contact_time += period / substeps as f64;
-                    }
-                }
-                None => self.touching = None,
+            let time = self.time + (index + 1) as f64 / substeps as f64 * period;
+            let (cells, movers) = self.touch(to, time);
+            touched_now |= cells || movers;
+            if cells {
+                self.summary.contact_time += period / substeps as f64;
+            }
+            if movers {
+                self.summary.mover_contact_time += period / substeps as f64;
             }
         }
         self.shafts[0] += left;

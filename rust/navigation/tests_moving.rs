@@ -131,8 +131,8 @@ fn walkers_are_seeded_and_kept_clear_of_the_endpoints() {
     assert_eq!(a, b);
     assert_eq!(a.movers.len(), 2);
     assert!(a.movers.iter().all(|walker| walker.size == (7, 7)));
-    // Walkers as tall as the room cross the robot: it is squeezed against the walls,
-    // never pushed through them.
+    // Walkers as tall as the room cross the robot: they do not push it, and it never
+    // leaves the room.
     assert!(a.summary.mover_contacts > 0, "{:?}", a.summary);
     let diagonal = (24.0f64).hypot(9.0) * 0.07;
     assert!(a.summary.final_error < diagonal, "{:?}", a.summary);
@@ -181,4 +181,36 @@ fn obstacles_outside_the_map_are_refused() {
         error.to_string(),
         "moving obstacle 1: at waypoint (24, 3) its 1 x 3 cells leave the 24 x 9 map"
     );
+}
+
+#[test]
+fn a_cart_crossing_a_waiting_robot_touches_it_once_and_does_not_move_it() {
+    let (_, _, cells) = split_room();
+    let shut = Mover {
+        waypoints: vec![(11.0, 3.0)],
+        ..door(0.1, false)
+    };
+    // One pass down the left room through the robot's cell, (3, 4), and on to the wall.
+    let cart = Mover {
+        size: (2, 2),
+        waypoints: vec![(2.0, 1.0), (2.0, 6.0)],
+        speed: 0.07,
+        looping: false,
+        delay: 1.0,
+    };
+    let options = Options {
+        waiting: Waiting {
+            interval: 0.5,
+            timeout: 10.0,
+        },
+        ..ideal(vec![shut, cart])
+    };
+    let run = simulate(&grid(&cells), (3, 4), (20, 4), &options).unwrap();
+    assert_eq!(run.outcome, Outcome::Blocked);
+    assert_eq!(run.summary.mover_contacts, 1, "{:?}", run.summary);
+    assert_eq!(run.contacts[0].mover, Some(1));
+    assert!(run.summary.mover_contact_time > 1.0, "{:?}", run.summary);
+    assert_eq!(run.summary.distance, 0.0);
+    let start = run.samples[0].pose;
+    assert!(run.samples.iter().all(|sample| sample.pose == start));
 }

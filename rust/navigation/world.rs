@@ -154,10 +154,24 @@ impl World {
     /// The deepest overlap of the disc centred at `(x, y)` with a solid cell or a
     /// moving obstacle, if any.
     pub fn overlap(&self, x: f64, y: f64) -> Option<Overlap> {
+        self.overlap_passing(x, y, &[])
+    }
+
+    /// [`World::overlap`] without the moving obstacles of `passing`.
+    fn overlap_passing(&self, x: f64, y: f64, passing: &[usize]) -> Option<Overlap> {
+        let cells = self.cell_overlap(x, y);
+        self.mover_overlaps(x, y)
+            .filter(|overlap| !overlap.mover.is_some_and(|index| passing.contains(&index)))
+            .fold(cells, deeper)
+    }
+
+    /// The deepest overlap of the disc centred at `(x, y)` with a solid cell of the
+    /// map (or its outside), if any.
+    pub fn cell_overlap(&self, x: f64, y: f64) -> Option<Overlap> {
         let size = self.cell_size;
         let (low_x, low_y) = self.cell_of(x - self.radius, y - self.radius);
         let (high_x, high_y) = self.cell_of(x + self.radius, y + self.radius);
-        let cells = (low_y..=high_y)
+        (low_y..=high_y)
             .flat_map(|row| (low_x..=high_x).map(move |column| (column, row)))
             .filter(|&(column, row)| self.is_solid(column, row))
             .filter_map(|(column, row)| {
@@ -170,12 +184,17 @@ impl World {
                     cell: (column, row),
                     mover: None,
                 })
-            });
-        let movers = self
-            .rectangles
+            })
+            .fold(None, deeper)
+    }
+
+    /// The overlaps of the disc centred at `(x, y)` with each moving obstacle it
+    /// reaches, in the obstacles' order.
+    pub fn mover_overlaps(&self, x: f64, y: f64) -> impl Iterator<Item = Overlap> + '_ {
+        self.rectangles
             .iter()
             .enumerate()
-            .filter_map(|(index, &rectangle)| {
+            .filter_map(move |(index, &rectangle)| {
                 let (depth, normal) = box_overlap((x, y), self.radius, rectangle)?;
                 Some(Overlap {
                     depth,
@@ -183,12 +202,6 @@ impl World {
                     cell: self.cell_of(rectangle[0], rectangle[1]),
                     mover: Some(index),
                 })
-            });
-        cells
-            .chain(movers)
-            .fold(None, |deepest: Option<Overlap>, overlap| match deepest {
-                Some(best) if best.depth >= overlap.depth => Some(best),
-                _ => Some(overlap),
             })
     }
 
@@ -200,34 +213,50 @@ impl World {
         to: (f64, f64),
         mode: ContactMode,
     ) -> ((f64, f64), Option<Overlap>) {
-        let Some(first) = self.overlap(to.0, to.1) else {
+        // A moving obstacle that came onto the disc does not hold it: it drives out
+        // of it (or through it) as if it were not there.
+        let passing: Vec<usize> = self
+            .mover_overlaps(from.0, from.1)
+            .filter_map(|overlap| overlap.mover)
+            .collect();
+        let Some(first) = self.overlap_passing(to.0, to.1, &passing) else {
             return (to, None);
         };
+        let slid = || self.push_out_passing(to, &passing).unwrap_or(from);
         match mode {
             ContactMode::Stop => {
-                if self.overlap(from.0, from.1).is_none() {
+                if self.overlap_passing(from.0, from.1, &passing).is_none() {
                     (from, Some(first))
                 } else {
-                    // Already overlapping (placed so, pushed by a slip or by a moving
-                    // obstacle): slide out.
-                    (self.push_out(to).unwrap_or(from), Some(first))
+                    // Already overlapping (placed so, or pushed by a slip): slide out.
+                    (slid(), Some(first))
                 }
             }
-            ContactMode::Slide => (self.push_out(to).unwrap_or(from), Some(first)),
+            ContactMode::Slide => (slid(), Some(first)),
         }
     }
 
-    /// The disc's centre pushed out of what it overlaps, along the contact normals.
+    /// The disc's centre pushed out of what it overlaps, along the contact normals; a
+    /// moving obstacle already on it does not push it.
     ///
     /// Among moving obstacles a disc caught between one and a wall may have nowhere
     /// to go: `None` when the pushes would carry it further than a cell and a radius,
     /// and the caller keeps it where it was (squeezed, in contact).
     pub fn push_out(&self, point: (f64, f64)) -> Option<(f64, f64)> {
+        let passing: Vec<usize> = self
+            .mover_overlaps(point.0, point.1)
+            .filter_map(|overlap| overlap.mover)
+            .collect();
+        self.push_out_passing(point, &passing)
+    }
+
+    /// [`World::push_out`] without the moving obstacles of `passing`.
+    fn push_out_passing(&self, point: (f64, f64), passing: &[usize]) -> Option<(f64, f64)> {
         // A tiny extra push keeps the resolved disc from touching again by rounding.
         let margin = 1e-9 * self.cell_size;
         let mut pushed = point;
         for _ in 0..8 {
-            let Some(overlap) = self.overlap(pushed.0, pushed.1) else {
+            let Some(overlap) = self.overlap_passing(pushed.0, pushed.1, passing) else {
                 break;
             };
             let push = overlap.depth + margin;
@@ -239,6 +268,14 @@ impl World {
         let moved = (pushed.0 - point.0).hypot(pushed.1 - point.1);
         let squeezed = !self.movers.is_empty() && moved > self.cell_size + self.radius;
         (!squeezed).then_some(pushed)
+    }
+}
+
+/// The deeper of two overlaps (the first of equals).
+fn deeper(best: Option<Overlap>, overlap: Overlap) -> Option<Overlap> {
+    match best {
+        Some(best) if best.depth >= overlap.depth => Some(best),
+        _ => Some(overlap),
     }
 }
 
