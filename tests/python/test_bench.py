@@ -387,3 +387,40 @@ def test_the_registry_has_one_adapter_a_peer_and_known_tasks() -> None:
     assert len(tools) == len(set(tools))
     with pytest.raises(ValueError, match="field, route"):
         bench.Solver("sprint", "fake", lambda query: bench.Prepared(int, int))
+
+
+def test_dynamic_rows_time_every_planner_after_the_costs_agree() -> None:
+    from caplan.bench.maps import bench_map, room_map
+
+    rows = bench.dynamic_rows(
+        bench_map("rooms-64", room_map(64, seed=1)), seed=3, runs=1, events=30
+    )
+    assert [row.tool for row in rows] == [
+        "Planner.route",
+        "Planner.plan",
+        "D* Lite",
+        "from scratch",
+    ]
+    medians = {row.tool: row.timing.median for row in rows}
+    means = {row.tool: row.extra["mean_s"] for row in rows}
+    for row in rows:
+        extra = row.extra
+        assert row.agrees and len(row.timing.runs) == extra["events"] == 30
+        assert row.timing.min <= extra["mean_s"] <= row.timing.max
+        assert extra["times_faster_than_scratch"] == pytest.approx(
+            medians["from scratch"] / medians[row.tool]
+        )
+        assert extra["times_faster_than_d_star_lite"] == pytest.approx(
+            medians["D* Lite"] / medians[row.tool]
+        )
+        assert extra["mean_times_faster_than_d_star_lite"] == pytest.approx(
+            means["D* Lite"] / means[row.tool]
+        )
+    assert rows[0].extra["memory_over_field"] > 0
+
+
+def test_the_dynamic_task_runs_from_the_command_line() -> None:
+    arguments = ["--sizes", str(SIZE), "--runs", "1", "--min-time", "0", "--tasks", "dynamic"]
+    result = CliRunner().invoke(bench_cli.bench, [*arguments, "--peers", "none"])
+    assert result.exit_code == 0, result.output
+    assert "x D* mean" in result.stdout and "D* Lite" in result.stdout

@@ -193,8 +193,8 @@ def dynamic_rows(
     bench: BenchMap, seed: int, runs: int | Repeats, events: int = EVENTS
 ) -> list[Row]:
     """The dynamic task on ``bench``: one row per planner, its time per event (the
-    median over ``runs`` replays of each event, then the median, extremes and 90th
-    percentile over the events), after every cost agreed."""
+    median over ``runs`` replays of each event, then the median, mean, extremes and
+    90th percentile over the events), after every cost agreed."""
     repeats = Repeats.of(runs).runs
     stream = event_stream(bench, seed, events)
     per_event: dict[str, list[float]] = {}
@@ -205,6 +205,7 @@ def dynamic_rows(
     planner = caplan.Planner(bench.grid, bench.target, inflate=bench.inflate)
     scratch = statistics.median(per_event["scratch"])
     dstar = statistics.median(per_event["dstar"])
+    dstar_mean = statistics.fmean(per_event["dstar"])
     rows = []
     counts = {
         "events": len(stream),
@@ -218,8 +219,11 @@ def dynamic_rows(
         extra = {
             **counts,
             "p90_s": float(np.percentile(times, 90)),
+            "mean_s": statistics.fmean(times),
             "times_faster_than_scratch": scratch / median,
             "times_faster_than_d_star_lite": dstar / median,
+            # A stream's total time: D* Lite's rare long repairs weigh here.
+            "mean_times_faster_than_d_star_lite": dstar_mean / statistics.fmean(times),
         }
         if kind in ("route", "plan"):
             extra["memory_over_field"] = planner.nbytes / grid_field_bytes

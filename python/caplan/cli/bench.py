@@ -98,7 +98,18 @@ def _print_dynamic(rows: Sequence[Row]) -> None:
     """The dynamic task: per planner, its time per event and how many times faster it
     is than the plan from scratch and than D* Lite."""
     table = Table(title=TASK_TITLES["dynamic"])
-    columns = ("map", "tool", "median ms", "p90 ms", "max ms", "x scratch", "x D* Lite", "mem")
+    columns = (
+        "map",
+        "tool",
+        "median ms",
+        "mean ms",
+        "p90 ms",
+        "max ms",
+        "x scratch",
+        "x D* Lite",
+        "x D* mean",
+        "mem",
+    )
     for column in columns:
         table.add_column(column, justify="left" if column in ("map", "tool") else "right")
     streams, notes = {}, {}
@@ -112,10 +123,12 @@ def _print_dynamic(rows: Sequence[Row]) -> None:
             row.map,
             row.tool,
             format_ms(timing.median),
+            format_ms(extra["mean_s"]),
             format_ms(extra["p90_s"]),
             format_ms(timing.max),
             f"{extra['times_faster_than_scratch']:.1f}",
             f"{extra['times_faster_than_d_star_lite']:.2f}",
+            f"{extra['mean_times_faster_than_d_star_lite']:.2f}",
             "" if memory is None else f"{memory:.2f}",
         )
         streams[row.map] = (
@@ -127,6 +140,11 @@ def _print_dynamic(rows: Sequence[Row]) -> None:
     stdout.print(table)
     for line in [*streams.values(), *notes.values()]:
         stdout.print(f"  {line}", style="dim")
+    stdout.print(
+        "  x D* Lite: D* Lite's median over the tool's; x D* mean: the same of the means "
+        "(a whole stream's time)",
+        style="dim",
+    )
     stdout.print("  mem: a Planner's bytes over the goal-distance field's (8 a cell)", style="dim")
 
 
