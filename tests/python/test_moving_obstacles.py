@@ -293,3 +293,21 @@ def test_cli_refuses_bad_obstacle_files_in_one_line(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, [*arguments, "--obstacles", str(tmp_path / "none.json")])
     assert result.exit_code == 2
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_the_bundled_door_on_e1_is_gone_round() -> None:
+    maps = Path(__file__).resolve().parents[2] / "maps"
+    e1 = caplan.load_map(maps / "E1.png")
+    (shut,) = read_obstacles(maps / "E1-door.json")
+    run = simulate(e1.grid, e1.start, e1.goal, obstacles=[shut], noise="none")
+    assert run.outcome == "reached"
+    assert run.summary.contacts == 0
+    # The first route ran where the door shuts; the driven path goes round it.
+    door = run.movers_at([float(run.times[-1])])[0, 0] / run.cell_size
+    first = run.route
+    across = (first[:, 0] == door[0]) & (first[:, 1] >= door[1]) & (first[:, 1] < door[3])
+    assert across.any()
+    cells = np.floor(run.poses[:, :2] / run.cell_size)
+    inside = (cells[:, 0] == door[0]) & (cells[:, 1] >= door[1]) & (cells[:, 1] < door[3])
+    assert not inside[run.times > shut.delay + 10].any()
+    assert run.summary.distance > run.summary.planned_length
