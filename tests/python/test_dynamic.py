@@ -5,6 +5,8 @@ changes are refused with one clear error, leaving the planner as it was."""
 from __future__ import annotations
 
 import contextlib
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -305,3 +307,15 @@ def test_a_goal_on_a_blocked_cell_is_refused() -> None:
             make(grid, goal=(0, 0), variant="fast")
         with pytest.raises(TypeError):
             make(grid, goal=(0, 0), speed=2)
+
+
+def test_the_readme_door_example_prints_what_the_readme_shows(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    root = Path(__file__).resolve().parents[2]
+    readme = (root / "README.md").read_text()
+    section = readme[readme.index("## Dynamic maps") :]
+    code, shown = re.findall(r"```python\n(.*?)```\n\n```\n(.*?)```", section, re.S)[0]
+    monkeypatch.chdir(root)
+    exec(compile(code, "README.md", "exec"), {})
+    assert capsys.readouterr().out == shown
