@@ -16,6 +16,7 @@ __all__ = [
     "Fix",
     "InvalidMapError",
     "Metrics",
+    "MovingObstacle",
     "Navigator",
     "Noise",
     "ParameterError",
