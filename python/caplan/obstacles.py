@@ -114,13 +114,18 @@ def obstacle_from_dict(entry: Any, what: str = "moving obstacle") -> Any:
     looping = entry.get("loop", False)
     if not isinstance(looping, bool):
         raise ParameterError(f"{what}: loop must be true or false, not {json.dumps(looping)}")
-    return MovingObstacle(
-        _size(entry["size"], what),
-        _waypoints(entry["waypoints"], what),
-        _number(entry["speed"], f"{what}: speed"),
-        looping,
-        _number(entry.get("delay", 0), f"{what}: delay"),
-    )
+    try:
+        return MovingObstacle(
+            _size(entry["size"], what),
+            _waypoints(entry["waypoints"], what),
+            _number(entry["speed"], f"{what}: speed"),
+            looping,
+            _number(entry.get("delay", 0), f"{what}: delay"),
+        )
+    except ParameterError as error:
+        # The core names it "moving obstacle 1"; the file's name and number say more.
+        detail = str(error).removeprefix("moving obstacle 1")
+        raise ParameterError(f"{what}{detail}") from None
 
 
 def obstacles_from_data(data: Any, source: str = "obstacles") -> list[Any]:

@@ -85,7 +85,9 @@ impl Mover {
             if !inside {
                 let map = map.map_or(String::new(), |(w, h)| format!(" the {w} x {h} map"));
                 return Err(Error::Parameter(format!(
-                    "{name}: at waypoint ({x}, {y}) its {columns} x {rows} cells leave{map}{}",
+                    "{name}: at waypoint ({}, {}) its {columns} x {rows} cells leave{map}{}",
+                    short(x),
+                    short(y),
                     if map.is_empty() {
                         " the map (coordinates are finite and at least 0)"
                     } else {
@@ -162,6 +164,16 @@ impl Mover {
                 into.push(row * width + column);
             }
         }
+    }
+}
+
+/// A coordinate as a message shows it: `4` or `2.5`, and `1e300` rather than its 301
+/// digits.
+fn short(value: f64) -> String {
+    if value.is_finite() && value.abs() >= 1e9 {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
     }
 }
 
@@ -346,6 +358,15 @@ mod tests {
             ..door()
         };
         assert!(nowhere.validate(3, None).is_err());
+        let far = Mover {
+            waypoints: vec![(1e300, 0.0)],
+            ..door()
+        };
+        let error = far.validate(5, Some((6, 2))).unwrap_err().to_string();
+        assert_eq!(
+            error,
+            "moving obstacle 5: at waypoint (1e300, 0) its 2 x 1 cells leave the 6 x 2 map"
+        );
     }
 
     #[test]

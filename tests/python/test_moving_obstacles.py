@@ -97,6 +97,15 @@ def test_bad_obstacle_data_is_one_clear_error(data: object, match: str) -> None:
     assert "\n" not in str(caught.value)
 
 
+def test_the_core_s_checks_name_the_file_and_the_obstacle() -> None:
+    entry = {"size": [1, 1], "waypoints": [[0, 0], [1e300, 0]], "speed": 1}
+    with pytest.raises(caplan.ParameterError) as caught:
+        obstacles_from_data({"obstacles": [entry, entry]}, "doors.json")
+    message = str(caught.value)
+    assert message.startswith("doors.json: moving obstacle 1: at waypoint (1e300, 0)")
+    assert len(message) < 200
+
+
 def test_unreadable_and_non_json_files_are_refused(tmp_path: Path) -> None:
     with pytest.raises(caplan.ParameterError, match="cannot read the obstacles"):
         read_obstacles(tmp_path / "missing.json")
@@ -289,6 +298,7 @@ def test_cli_refuses_bad_obstacle_files_in_one_line(tmp_path: Path) -> None:
     outside.write_text(json.dumps(obstacles_to_data([door(waypoints=[[30, 3]])])))
     result = CliRunner().invoke(main, [*arguments, "--obstacles", str(outside)])
     assert result.exit_code == 2
+    assert f"{outside}: moving obstacle 1: at waypoint (30, 3)" in result.stderr
     assert "leave the 24 x 9 map" in result.stderr
     result = CliRunner().invoke(main, [*arguments, "--obstacles", str(tmp_path / "none.json")])
     assert result.exit_code == 2

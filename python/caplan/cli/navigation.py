@@ -379,23 +379,29 @@ def simulate(
     robot, controller = vehicle.robot, vehicle.controller
     options, warnings = robot_plan_options(options, robot_radius, robot, size)
     model = Noise.preset(noise)
-    simulations = run_simulation(
-        data.grid,
-        start_point,
-        goal_point,
-        options=options,
-        cell_size=size,
-        robot=robot,
-        noise=model,
-        controller=controller,
-        seed=seed,
-        runs=runs,
-        contact=contact,
-        max_time=max_time,
-        obstacles=obstacles,
-        people=people,
-        blocked_timeout=blocked_timeout,
-    )
+    try:
+        simulations = run_simulation(
+            data.grid,
+            start_point,
+            goal_point,
+            options=options,
+            cell_size=size,
+            robot=robot,
+            noise=model,
+            controller=controller,
+            seed=seed,
+            runs=runs,
+            contact=contact,
+            max_time=max_time,
+            obstacles=obstacles,
+            people=people,
+            blocked_timeout=blocked_timeout,
+        )
+    except caplan.ParameterError as error:
+        # The file's obstacles come first, so the core's number is the file's.
+        if obstacles_file is not None and str(error).startswith("moving obstacle"):
+            raise BadInput(f"{obstacles_file}: {error}") from None
+        raise
     first = simulations[0]
     if output is not None or animate is not None:
         lattice = phase_lattice(
