@@ -83,16 +83,14 @@ impl Mover {
                 && x + columns as f64 <= width as f64
                 && y + rows as f64 <= height as f64;
             if !inside {
-                let map = map.map_or(String::new(), |(w, h)| format!(" the {w} x {h} map"));
+                let left = match map {
+                    Some((width, height)) => format!("the {width} x {height} map"),
+                    None => "the map (coordinates are finite and at least 0)".to_string(),
+                };
                 return Err(Error::Parameter(format!(
-                    "{name}: at waypoint ({}, {}) its {columns} x {rows} cells leave{map}{}",
+                    "{name}: at waypoint ({}, {}) its {columns} x {rows} cells leave {left}",
                     short(x),
                     short(y),
-                    if map.is_empty() {
-                        " the map (coordinates are finite and at least 0)"
-                    } else {
-                        ""
-                    }
                 )));
             }
         }
@@ -102,13 +100,17 @@ impl Mover {
     /// The top-left corner at `time` seconds on cells of `cell_size` metres.
     pub fn corner(&self, time: f64, cell_size: f64) -> (f64, f64) {
         let points = &self.waypoints;
-        let mut legs: Vec<((f64, f64), (f64, f64))> =
-            points.windows(2).map(|pair| (pair[0], pair[1])).collect();
-        if self.looping && points.len() > 1 {
-            legs.push((points[points.len() - 1], points[0]));
-        }
+        let last = points[points.len() - 1];
+        // Called every control period: the legs are walked, never collected.
+        let closing = (self.looping && points.len() > 1).then_some((last, points[0]));
+        let legs = || {
+            points
+                .windows(2)
+                .map(|pair| (pair[0], pair[1]))
+                .chain(closing)
+        };
         let length = |(a, b): ((f64, f64), (f64, f64))| (b.0 - a.0).hypot(b.1 - a.1);
-        let total: f64 = legs.iter().copied().map(length).sum();
+        let total: f64 = legs().map(length).sum();
         if total <= 0.0 {
             return points[0];
         }
@@ -118,9 +120,9 @@ impl Mover {
         if self.looping {
             travelled %= total;
         } else if travelled >= total {
-            return points[points.len() - 1];
+            return last;
         }
-        for leg in legs {
+        for leg in legs() {
             let along = length(leg);
             if travelled <= along && along > 0.0 {
                 let share = travelled / along;
@@ -129,7 +131,7 @@ impl Mover {
             }
             travelled -= along;
         }
-        points[points.len() - 1]
+        last
     }
 
     /// The rectangle `(left, top, right, bottom)` in metres at `time` seconds.

@@ -240,16 +240,16 @@ impl Navigator {
         if self.awaiting_fix {
             return Action::Fix;
         }
-        let interval = self.periods(self.options.waiting.interval);
-        if let Some((left, waited)) = &mut self.waiting {
-            if *left == 0 {
+        if let Some((left, waited)) = self.waiting {
+            if left == 0 {
                 // Looks again after another interval unless this fix ends the wait (a
                 // fix off the free floor keeps it).
-                *left = interval;
+                let interval = self.periods(self.options.waiting.interval);
+                self.waiting = Some((interval, waited));
                 self.awaiting_fix = true;
                 return Action::Fix;
             }
-            (*left, *waited) = (*left - 1, *waited + 1);
+            self.waiting = Some((left - 1, waited + 1));
             return Action::Wheels(Command {
                 left: 0.0,
                 right: 0.0,
