@@ -7,6 +7,7 @@ import numpy.typing as npt
 from typing_extensions import Self, disjoint_base
 
 __all__ = [
+    "MAX_PEOPLE",
     "CaplanError",
     "Contact",
     "Controller",
@@ -46,6 +47,7 @@ __all__ = [
 ]
 
 __version__: str
+MAX_PEOPLE: int
 
 class CaplanError(ValueError): ...
 class InvalidMapError(CaplanError): ...

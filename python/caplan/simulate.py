@@ -75,8 +75,8 @@ ROBOTS: Mapping[str, Any] = {"epuck": Robot()}
 #: The most runs one call simulates.
 MAX_RUNS = 10_000
 
-#: The most seeded walkers of a run.
-MAX_PEOPLE = 1000
+#: The most seeded walkers of a run (the core's limit).
+MAX_PEOPLE: int = _core.MAX_PEOPLE
 
 #: How a robot without a route among moving obstacles waits, seconds: it looks again
 #: every interval and reports ``"blocked"`` after the timeout.

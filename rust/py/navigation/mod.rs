@@ -249,5 +249,6 @@ pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(py_simulate, module)?)?;
     module.add_function(wrap_pyfunction!(py_solid_boxes, module)?)?;
     module.add_function(wrap_pyfunction!(noise_models, module)?)?;
+    module.add("MAX_PEOPLE", navigation::movers::MAX_PEOPLE)?;
     Ok(())
 }
