@@ -469,9 +469,39 @@ impl Navigator {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::navigation::Noise;
+
+    /// Drives `navigator` for at most `steps` actions, its estimate put onto each
+    /// target as it is asked for (every call an arrival) and every fix made at the
+    /// estimate, then handed to `after_fix`; a drive that ends must end at the goal.
+    /// Returns the fixes made.
+    pub(in crate::navigation) fn drive_teleported(
+        navigator: &mut Navigator,
+        steps: usize,
+        mut after_fix: impl FnMut(&Navigator),
+    ) -> usize {
+        let mut fixes = 0;
+        for _ in 0..steps {
+            match navigator.next_action() {
+                Action::Wheels(_) => {
+                    let (x, y) = navigator.target().unwrap();
+                    navigator.locate(Pose { x, y, theta: 0.0 });
+                }
+                Action::Fix => {
+                    fixes += 1;
+                    navigator.fix(navigator.estimate(), 0.0).unwrap();
+                    after_fix(navigator);
+                }
+                Action::Done(finish) => {
+                    assert_eq!(finish, Finish::AtGoal);
+                    break;
+                }
+            }
+        }
+        fixes
+    }
 
     #[test]
     fn the_navigator_asks_for_a_fix_every_n_moves() {
@@ -488,25 +518,7 @@ mod tests {
             .unwrap();
         let mut navigator = Navigator::new(&grid, (0, 1), (9, 1), &options).unwrap();
         navigator.encoders([0.0, 0.0]);
-        // Teleport the estimate onto each target: every call is an arrival.
-        let mut fixes = 0;
-        for _ in 0..40 {
-            match navigator.next_action() {
-                Action::Wheels(_) => {
-                    let (x, y) = navigator.target().unwrap();
-                    navigator.locate(Pose { x, y, theta: 0.0 });
-                }
-                Action::Fix => {
-                    fixes += 1;
-                    let pose = navigator.estimate();
-                    navigator.fix(pose, 0.0).unwrap();
-                }
-                Action::Done(finish) => {
-                    assert_eq!(finish, Finish::AtGoal);
-                    break;
-                }
-            }
-        }
+        let fixes = drive_teleported(&mut navigator, 40, |_| {});
         // 9 moves: fixes after moves 5 and 9 (the end).
         assert_eq!(fixes, 2);
         assert_eq!(navigator.moves(), 9);

@@ -1,6 +1,7 @@
 //! Runs among moving obstacles: doors that close and open, carts that cross the
 //! robot's way, walkers; the camera shows them to the planner at each fix.
 
+use super::navigator::tests::drive_teleported;
 use super::*;
 use crate::lattice::map_from_text as map;
 
@@ -36,12 +37,12 @@ fn ideal(movers: Vec<Mover>) -> Options {
     }
 }
 
-/// A 1 x 3 door that stands in the doorway from `closed` seconds on for `open_after`
-/// seconds, then slides into the wall above (its waypoints in cells, 7 cm a cell).
+/// A 1 x 3 door standing in the doorway that slides up into the wall at `speed` m/s
+/// (its waypoints in cells, 7 cm a cell).
 fn door(speed: f64, looping: bool) -> Mover {
     Mover {
         size: (1, 3),
-        waypoints: vec![(11.0, 3.0), (11.0, 3.0 + 0.0), (11.0, 0.0)],
+        waypoints: vec![(11.0, 3.0), (11.0, 0.0)],
         speed,
         looping,
         delay: 0.0,
@@ -145,27 +146,12 @@ fn replans_on_a_map_that_does_not_change_read_the_kept_field() {
     let grid = grid(&cells);
     let mut navigator = Navigator::new(&grid, (3, 4), (20, 4), &ideal(Vec::new())).unwrap();
     navigator.encoders([0.0, 0.0]);
-    let mut fixes = 0;
-    for _ in 0..200 {
-        match navigator.next_action() {
-            Action::Wheels(_) => {
-                let (x, y) = navigator.target().unwrap();
-                navigator.locate(Pose { x, y, theta: 0.0 });
-            }
-            Action::Fix => {
-                fixes += 1;
-                navigator.fix(navigator.estimate(), 0.0).unwrap();
-                let planner = navigator.planner().unwrap();
-                // Never changed since it was made: every plan read the kept field.
-                assert_eq!(planner.last_update().change.name(), "new");
-                assert_eq!(planner.last_update().plan.source.name(), "kept");
-            }
-            Action::Done(finish) => {
-                assert_eq!(finish, Finish::AtGoal);
-                break;
-            }
-        }
-    }
+    let fixes = drive_teleported(&mut navigator, 200, |navigator| {
+        let planner = navigator.planner().unwrap();
+        // Never changed since it was made: every plan read the kept field.
+        assert_eq!(planner.last_update().change.name(), "new");
+        assert_eq!(planner.last_update().plan.source.name(), "kept");
+    });
     assert!(fixes > 2);
 }
 
