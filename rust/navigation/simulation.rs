@@ -295,19 +295,17 @@ impl<'a> Simulation<'a> {
             }
         }
         self.touching_cells = cells.is_some();
-        let mut now = vec![false; self.touching_movers.len()];
-        let overlaps: Vec<Overlap> = self.world.mover_overlaps(at.0, at.1).collect();
-        for overlap in overlaps {
-            let Some(index) = overlap.mover else {
-                continue;
-            };
-            if !self.touching_movers[index] {
-                self.record_contact(time, overlap);
+        let mut movers = false;
+        for index in 0..self.touching_movers.len() {
+            let overlap = self.world.mover_overlap(index, at.0, at.1);
+            if let Some(overlap) = overlap {
+                if !self.touching_movers[index] {
+                    self.record_contact(time, overlap);
+                }
+                movers = true;
             }
-            now[index] = true;
+            self.touching_movers[index] = overlap.is_some();
         }
-        let movers = now.iter().any(|&touching| touching);
-        self.touching_movers = now;
         (cells.is_some(), movers)
     }
 

@@ -191,18 +191,20 @@ impl World {
     /// The overlaps of the disc centred at `(x, y)` with each moving obstacle it
     /// reaches, in the obstacles' order.
     pub fn mover_overlaps(&self, x: f64, y: f64) -> impl Iterator<Item = Overlap> + '_ {
-        self.rectangles
-            .iter()
-            .enumerate()
-            .filter_map(move |(index, &rectangle)| {
-                let (depth, normal) = box_overlap((x, y), self.radius, rectangle)?;
-                Some(Overlap {
-                    depth,
-                    normal,
-                    cell: self.cell_of(rectangle[0], rectangle[1]),
-                    mover: Some(index),
-                })
-            })
+        (0..self.rectangles.len()).filter_map(move |index| self.mover_overlap(index, x, y))
+    }
+
+    /// The overlap of the disc centred at `(x, y)` with moving obstacle `index`, if
+    /// it reaches it.
+    pub fn mover_overlap(&self, index: usize, x: f64, y: f64) -> Option<Overlap> {
+        let rectangle = self.rectangles[index];
+        let (depth, normal) = box_overlap((x, y), self.radius, rectangle)?;
+        Some(Overlap {
+            depth,
+            normal,
+            cell: self.cell_of(rectangle[0], rectangle[1]),
+            mover: Some(index),
+        })
     }
 
     /// Moves the disc's centre from `from` (free of overlap) towards `to` as `mode`
